@@ -1,0 +1,28 @@
+//! Command-line interface: parses arguments and calls the library.
+mod train;
+
+use clap::Parser;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "skid",
+    version,
+    about = "SKID: skill discovery from raw trajectories (Tanneberg et al., RA-L 2021)"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(clap::Subcommand, Debug)]
+pub enum Command {
+    /// Train one model and write curve.csv, summary.json, params, segments.csv, library.csv.
+    Train(train::TrainArgs),
+}
+
+pub fn run() -> anyhow::Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Train(args) => train::run(args),
+    }
+}

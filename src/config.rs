@@ -1,0 +1,357 @@
+//! Run configuration: data set, model sizes and training hyperparameters.
+//!
+//! Defaults are the paper's Table I (`table:params`), per data set. A config
+//! file (`--config FILE`, or a harness spec) states only what it changes; every
+//! struct denies unknown fields so a typo is an error, not a silent default.
+//! [`RunConfig::validate`] rejects impossible values before any work starts.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::data::DataConfig;
+
+/// A (start, end, iterations) schedule of the paper's Table I, e.g. `C_d = (0, 1, 30k)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Schedule {
+    pub start: f64,
+    pub end: f64,
+    pub iterations: u64,
+}
+
+impl Schedule {
+    pub const fn new(start: f64, end: f64, iterations: u64) -> Self {
+        Self {
+            start,
+            end,
+            iterations,
+        }
+    }
+
+    /// Linear ramp from `start` to `end` over `iterations`, then flat (capacities C_d, C_s).
+    pub fn linear(&self, it: u64) -> f64 {
+        let f = progress(it, self.iterations);
+        self.start + (self.end - self.start) * f
+    }
+
+    /// Cosine decay from `start` to `end` over `iterations`, then flat (temperature omega).
+    pub fn cosine(&self, it: u64) -> f64 {
+        let f = progress(it, self.iterations);
+        self.end + (self.start - self.end) * 0.5 * (1.0 + (std::f64::consts::PI * f).cos())
+    }
+}
+
+fn progress(it: u64, iterations: u64) -> f64 {
+    if iterations == 0 {
+        1.0
+    } else {
+        (it as f64 / iterations as f64).min(1.0)
+    }
+}
+
+/// Model sizes (paper Sec. II-A and III-A). All are run-time values: one binary serves every S.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelConfig {
+    /// RNN size H of the inference network.
+    pub hidden: usize,
+    /// Width of the output layer between the RNN and (mu, log sigma) of z_d ("linear size").
+    pub linear: usize,
+    /// N_max: maximum number of segmentation iterations.
+    pub n_max: usize,
+    /// S: size of the skill library (latent dimension of z_s).
+    pub skills: usize,
+    /// L: steps of each extracted sub-trajectory.
+    pub sub_steps: usize,
+    /// Encoder hidden widths of the skill VAE; the decoder mirrors them ([30, 15] in the paper).
+    pub vae_hidden: Vec<usize>,
+    /// t_eps: iterations stop once the explained fraction c reaches this threshold.
+    pub t_eps: f64,
+}
+
+impl Default for ModelConfig {
+    fn default() -> Self {
+        Self {
+            hidden: 64,
+            linear: 16,
+            n_max: 3,
+            skills: 6,
+            sub_steps: 50,
+            vae_hidden: vec![30, 15],
+            t_eps: 0.85,
+        }
+    }
+}
+
+/// Objective and optimiser hyperparameters (Eq. elbo_capacities, Sec. III-A).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainConfig {
+    pub iterations: u64,
+    /// Mini-batch size B.
+    pub batch: usize,
+    /// K importance samples per trajectory (IWAE).
+    pub k_samples: usize,
+    /// alpha: AdamW learning rate.
+    pub lr: f64,
+    /// lambda: decoupled weight decay.
+    pub weight_decay: f64,
+    pub c_d: Schedule,
+    pub c_s: Schedule,
+    pub gamma_d: f64,
+    pub gamma_s: f64,
+    /// omega: Gumbel-softmax temperature, cosine schedule.
+    pub temperature: Schedule,
+    /// mu_d, sigma_d: Gaussian prior of the duration latent before the sigmoid.
+    pub mu_d: f64,
+    pub sigma_d: f64,
+    /// Likelihood std of the skill VAE on each extracted sub-trajectory.
+    pub vae_sigma: f64,
+    /// Likelihood std p_theta sigma of the full reconstructed trajectory.
+    pub p_sigma: f64,
+    /// Global gradient-norm clip; 0 disables it.
+    pub grad_clip: f64,
+    /// Evaluate on the test set every this many iterations.
+    pub eval_every: u64,
+    /// Run seed: parameter init, batching and latent noise. The data have their own seed.
+    pub seed: u64,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        Self {
+            iterations: 30_000,
+            batch: 64,
+            k_samples: 20,
+            lr: 1e-3,
+            weight_decay: 5e-2,
+            c_d: Schedule::new(0.0, 1.0, 30_000),
+            c_s: Schedule::new(0.0, 1.0, 30_000),
+            gamma_d: 5.0,
+            gamma_s: 5.0,
+            temperature: Schedule::new(1.0, 0.2, 30_000),
+            mu_d: 0.0,
+            sigma_d: 1.0,
+            vae_sigma: 0.02,
+            p_sigma: 0.1,
+            grad_clip: 0.0,
+            eval_every: 500,
+            seed: 0,
+        }
+    }
+}
+
+/// Everything one training run needs; a run is a pure function of this value.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunConfig {
+    pub data: DataConfig,
+    #[serde(default)]
+    pub model: ModelConfig,
+    #[serde(default)]
+    pub train: TrainConfig,
+}
+
+/// A hyperparameter that cannot work, named by its config path, with the fix.
+#[derive(Debug, Error, PartialEq)]
+#[error("invalid config: `{field}` = {value}: {fix}")]
+pub struct ConfigError {
+    pub field: String,
+    pub value: String,
+    pub fix: String,
+}
+
+fn bad(field: &str, value: impl std::fmt::Display, fix: &str) -> ConfigError {
+    ConfigError {
+        field: field.into(),
+        value: value.to_string(),
+        fix: fix.into(),
+    }
+}
+
+impl RunConfig {
+    /// Table I defaults for a named data set (`synthetic-1d`, `synthetic-3d`,
+    /// `hri-2d-standin`, `teaching-2d-standin`).
+    pub fn preset(dataset: &str) -> Result<Self, ConfigError> {
+        let data = DataConfig::preset(dataset)?;
+        let mut model = ModelConfig::default();
+        let mut train = TrainConfig::default();
+        match dataset {
+            "synthetic-1d" => {}
+            "synthetic-3d" => {
+                train.weight_decay = 5e-1;
+                train.c_d = Schedule::new(0.0, 2.0, 30_000);
+                train.gamma_d = 3.0;
+                train.gamma_s = 3.0;
+                model.skills = 12;
+            }
+            "hri-2d-standin" => {
+                model.n_max = 4;
+                train.weight_decay = 5e-3;
+                train.c_d = Schedule::new(0.0, 2.0, 30_000);
+                train.gamma_d = 10.0;
+                train.gamma_s = 10.0;
+                train.mu_d = 0.5;
+                train.p_sigma = 0.15;
+            }
+            "teaching-2d-standin" => {
+                model.hidden = 32;
+                model.n_max = 5;
+                model.skills = 12;
+                train.lr = 5e-4;
+                train.weight_decay = 5e-1;
+                train.c_d = Schedule::new(0.0, 2.0, 30_000);
+                train.gamma_d = 3.0;
+                train.gamma_s = 3.0;
+                train.temperature = Schedule::new(2.0, 0.5, 30_000);
+                train.mu_d = -0.5;
+            }
+            _ => unreachable!("DataConfig::preset accepted an unknown name"),
+        }
+        Ok(Self { data, model, train })
+    }
+
+    /// Rejects impossible values before any work starts.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let (m, t) = (&self.model, &self.train);
+        if m.skills < 2 {
+            return Err(bad(
+                "model.skills",
+                m.skills,
+                "a skill library needs S >= 2",
+            ));
+        }
+        if m.n_max < 1 {
+            return Err(bad("model.n_max", m.n_max, "N_max must be at least 1"));
+        }
+        if m.hidden == 0 || m.linear == 0 {
+            return Err(bad(
+                "model.hidden/linear",
+                format!("{}/{}", m.hidden, m.linear),
+                "layer sizes must be >= 1",
+            ));
+        }
+        if m.sub_steps < 2 {
+            return Err(bad("model.sub_steps", m.sub_steps, "L must be at least 2"));
+        }
+        if m.vae_hidden.len() != 2 || m.vae_hidden.contains(&0) {
+            return Err(bad(
+                "model.vae_hidden",
+                format!("{:?}", m.vae_hidden),
+                "give two positive widths, e.g. [30, 15]",
+            ));
+        }
+        if !(m.t_eps > 0.0 && m.t_eps <= 1.0) {
+            return Err(bad("model.t_eps", m.t_eps, "t_eps must lie in (0, 1]"));
+        }
+        if t.iterations == 0 {
+            return Err(bad(
+                "train.iterations",
+                t.iterations,
+                "train for at least 1 iteration",
+            ));
+        }
+        if t.batch == 0 || t.k_samples == 0 {
+            return Err(bad(
+                "train.batch/k_samples",
+                format!("{}/{}", t.batch, t.k_samples),
+                "both must be >= 1",
+            ));
+        }
+        if t.eval_every == 0 {
+            return Err(bad("train.eval_every", 0, "evaluate every >= 1 iterations"));
+        }
+        for (name, v) in [
+            ("train.lr", t.lr),
+            ("train.sigma_d", t.sigma_d),
+            ("train.vae_sigma", t.vae_sigma),
+            ("train.p_sigma", t.p_sigma),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(name, v, "must be a finite number > 0"));
+            }
+        }
+        for (name, v) in [
+            ("train.weight_decay", t.weight_decay),
+            ("train.gamma_d", t.gamma_d),
+            ("train.gamma_s", t.gamma_s),
+            ("train.grad_clip", t.grad_clip),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(name, v, "must be a finite number >= 0"));
+            }
+        }
+        if !t.mu_d.is_finite() {
+            return Err(bad("train.mu_d", t.mu_d, "must be finite"));
+        }
+        let omega = &t.temperature;
+        if !(omega.start > 0.0
+            && omega.end > 0.0
+            && omega.start.is_finite()
+            && omega.end.is_finite())
+        {
+            return Err(bad(
+                "train.temperature",
+                format!("({}, {})", omega.start, omega.end),
+                "Gumbel-softmax temperatures must be > 0",
+            ));
+        }
+        for (name, c) in [("train.c_d", &t.c_d), ("train.c_s", &t.c_s)] {
+            if !(c.start >= 0.0 && c.end >= 0.0 && c.start.is_finite() && c.end.is_finite()) {
+                return Err(bad(
+                    name,
+                    format!("({}, {})", c.start, c.end),
+                    "capacities must be finite and >= 0",
+                ));
+            }
+        }
+        self.data.validate()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cosine_schedule_runs_from_start_to_end() {
+        let s = Schedule::new(1.0, 0.2, 100);
+        assert!((s.cosine(0) - 1.0).abs() < 1e-12);
+        assert!((s.cosine(50) - 0.6).abs() < 1e-12);
+        assert!((s.cosine(100) - 0.2).abs() < 1e-12);
+        assert!((s.cosine(1000) - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn linear_schedule_ramps_then_holds() {
+        let s = Schedule::new(0.0, 2.0, 10);
+        assert_eq!(s.linear(5), 1.0);
+        assert_eq!(s.linear(20), 2.0);
+    }
+
+    #[test]
+    fn presets_follow_table_one() {
+        let c = RunConfig::preset("teaching-2d-standin").unwrap();
+        assert_eq!((c.model.hidden, c.model.n_max, c.model.skills), (32, 5, 12));
+        assert_eq!(c.train.temperature, Schedule::new(2.0, 0.5, 30_000));
+        let c = RunConfig::preset("synthetic-1d").unwrap();
+        assert_eq!(
+            (c.model.n_max, c.model.skills, c.train.gamma_d),
+            (3, 6, 5.0)
+        );
+        c.validate().unwrap();
+    }
+
+    #[test]
+    fn impossible_values_are_named() {
+        let mut c = RunConfig::preset("synthetic-1d").unwrap();
+        c.model.skills = 1;
+        assert_eq!(c.validate().unwrap_err().field, "model.skills");
+        let mut c = RunConfig::preset("synthetic-1d").unwrap();
+        c.train.iterations = 0;
+        assert_eq!(c.validate().unwrap_err().field, "train.iterations");
+        let mut c = RunConfig::preset("synthetic-1d").unwrap();
+        c.model.n_max = 0;
+        assert_eq!(c.validate().unwrap_err().field, "model.n_max");
+    }
+}

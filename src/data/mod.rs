@@ -1,0 +1,146 @@
+//! Data sets of the paper (Sec. III) with their ground truth, the smooth
+//! augmentation of Eq. (augmentation), standardisation and seeded batching.
+//!
+//! A data set is a pure function of its [`DataConfig`] (which holds the data seed).
+//! `presets` names the data sets and validates configs; `synthetic` generates them
+//! from `minjerk` segments and the `augment`ation; `standardize`, `batch` and the
+//! training-subset filter prepare them for training.
+
+pub mod augment;
+pub mod batch;
+pub mod minjerk;
+pub mod presets;
+pub mod standardize;
+mod subset;
+pub mod synthetic;
+
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+
+use crate::config::ConfigError;
+
+pub use augment::Augmenter;
+pub use batch::{BatchError, Batcher, BatcherState};
+pub use presets::PRESETS;
+pub use standardize::Standardizer;
+
+/// Which generator makes the data, with its parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DataConfig {
+    /// Name shown in tables and figures, e.g. `synthetic-1d`.
+    pub name: String,
+    /// Data seed: the data set is a pure function of the config and this seed.
+    pub seed: u64,
+    /// T: steps per trajectory.
+    pub steps: usize,
+    /// The generator and its parameters.
+    pub source: DataSource,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case", tag = "kind")]
+pub enum DataSource {
+    Synthetic(SyntheticConfig),
+}
+
+/// Parameters of the synthetic generator (Sec. III, "1D Synthetic"): minimum-jerk
+/// segments through noisy goals, then the smooth augmentation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SyntheticConfig {
+    /// Goal positions, one vector of length D per goal.
+    pub goals: Vec<Vec<f64>>,
+    /// Std of the Gaussian noise added to each goal, as a fraction of d_min
+    /// (the smallest distance between two goals).
+    pub goal_noise: f64,
+    /// Range of each segment's random relative duration, U(lo, hi).
+    pub duration_range: [f64; 2],
+    /// Largest marginal std of the augmentation eps ~ N(0, a M^+), as a fraction of d_min;
+    /// the constant a is derived from it.
+    pub augmentation_std: f64,
+    /// Numbers of skills per trajectory, e.g. [1, 2, 3].
+    pub skills_per_trajectory: Vec<usize>,
+    /// Training trajectories per entry of `skills_per_trajectory`.
+    pub train_per_count: usize,
+    /// Held-out test trajectories per entry of `skills_per_trajectory`.
+    pub test_per_count: usize,
+}
+
+/// What the model never sees and the evaluation uses.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GroundTruth {
+    /// Goal index sequence, n + 1 entries for n skills.
+    pub goals: Vec<usize>,
+    /// Internal segment boundaries in steps (n − 1 entries), increasing.
+    pub boundaries: Vec<usize>,
+    /// Skill id of each segment (n entries), see [`skill_id`].
+    pub skills: Vec<usize>,
+}
+
+/// One demonstration: `values[t * dim + d]`, raw (not standardised) units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trajectory {
+    pub values: Vec<f32>,
+    pub truth: Option<GroundTruth>,
+}
+
+/// A generated or loaded data set with its held-out test split.
+#[derive(Clone, Debug)]
+pub struct Dataset {
+    pub name: String,
+    pub dim: usize,
+    pub steps: usize,
+    pub train: Vec<Trajectory>,
+    pub test: Vec<Trajectory>,
+    /// Goal positions in raw units (for missed skills), if known.
+    pub goal_positions: Vec<Vec<f64>>,
+    /// Number of distinct ground-truth skills, if known (G (G − 1) for G goals).
+    pub true_skills: usize,
+}
+
+/// Skill id of the transition from goal `a` to goal `b` among `g` goals: a (g − 1) + (b − [b > a]).
+pub fn skill_id(a: usize, b: usize, g: usize) -> usize {
+    debug_assert!(a != b && a < g && b < g);
+    a * (g - 1) + if b > a { b - 1 } else { b }
+}
+
+impl DataConfig {
+    /// The synthetic generator's parameters, if this config uses that generator.
+    pub fn synthetic(&self) -> Option<&SyntheticConfig> {
+        match &self.source {
+            DataSource::Synthetic(s) => Some(s),
+        }
+    }
+
+    pub fn synthetic_mut(&mut self) -> Option<&mut SyntheticConfig> {
+        match &mut self.source {
+            DataSource::Synthetic(s) => Some(s),
+        }
+    }
+}
+
+/// Generates the data set described by `cfg`: a pure function of the config
+/// (which holds the data seed). Rejects an invalid config first.
+pub fn generate(cfg: &DataConfig) -> Result<Dataset, ConfigError> {
+    cfg.validate()?;
+    match &cfg.source {
+        DataSource::Synthetic(syn) => Ok(synthetic::generate_synthetic(cfg, syn)),
+    }
+}
+
+/// An RNG stream derived from `seed` for one purpose (`domain`) and one item
+/// (`index`), e.g. (data seed, test split, n = 2). SplitMix64 finalisers spread
+/// the three numbers so nearby inputs give unrelated Pcg64 seeds.
+pub(crate) fn stream_rng(seed: u64, domain: u64, index: u64) -> Pcg64 {
+    let mixed = splitmix64(splitmix64(splitmix64(seed) ^ domain) ^ index);
+    Pcg64::seed_from_u64(mixed)
+}
+
+fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}

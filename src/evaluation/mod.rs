@@ -1,0 +1,219 @@
+//! Evaluation of a trained model on the held-out test set ("test model" of
+//! Sec. III-B): hard one-hot `z_s`, `z_d` at its mean.
+//!
+//! Reported quantities (definitions in `metrics`):
+//! - test log-likelihood: `log p(tau | z)` per trajectory with the Gaussian
+//!   constants, `−½ Σ ((tau − tilde-tau)/sigma)² − T·D (ln sigma + ½ ln 2π)` in
+//!   standardised units, averaged over the test set (upper bound for 1-D:
+//!   200 (−ln 0.1 − ½ ln 2π) = 276.7 nats);
+//! - missed skills (of the ground-truth skills), from each library skill's decoded
+//!   start and end points in data units, tolerance half the smallest goal distance;
+//! - boundary F1 within ±5 steps; accuracy of the number of segments; per-step
+//!   skill-label accuracy after Hungarian matching; error of the conditioning
+//!   layer against the true transition frequencies.
+
+pub mod hungarian;
+pub mod metrics;
+
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+
+use crate::data::{Dataset, GroundTruth, Standardizer};
+use crate::model::layers::C2;
+use crate::model::preprocess::Inputs;
+use crate::model::{Priors, Sampling, Skid};
+
+/// Tolerance of boundary F1, in steps.
+pub const BOUNDARY_TOLERANCE: f64 = 5.0;
+/// Test trajectories per forward pass, to bound memory.
+const CHUNK: usize = 512;
+
+/// One test trajectory's segmentation by the test model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segmentation {
+    /// Active segments: window (a, b) as fractions of the trajectory, and the skill used.
+    pub segments: Vec<(f32, f32, usize)>,
+    /// Reconstruction tilde-tau (T × D), standardised units.
+    pub canvas: Vec<f32>,
+}
+
+/// Metrics of one evaluation; ground-truth metrics are `None` without ground truth.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    pub test_ll: f64,
+    pub missed_skills: Option<usize>,
+    pub boundary_f1: Option<f64>,
+    pub segment_accuracy: Option<f64>,
+    pub label_accuracy: Option<f64>,
+    pub conditioning_error: Option<f64>,
+}
+
+/// Everything an evaluation produces.
+pub struct Evaluation {
+    pub metrics: Metrics,
+    pub segmentations: Vec<Segmentation>,
+    /// Learned skills decoded from their one-hots, T_sub × D in data units.
+    pub library: Vec<Vec<f32>>,
+    /// The conditioning layer as a row-stochastic matrix (row = previous skill).
+    pub conditioning: Vec<Vec<f64>>,
+    /// Row-normalised frequencies of consecutive learned skills in the test segmentations.
+    pub empirical_transitions: Vec<Vec<f64>>,
+}
+
+/// Runs the test model over `test` and scores it against the ground truth of `data.test`.
+pub fn evaluate(
+    model: &Skid,
+    w: &[C2],
+    test: &Inputs,
+    data: &Dataset,
+    stdz: &Standardizer,
+    p_sigma: f64,
+    priors: Priors,
+) -> Evaluation {
+    let segmentations = segment_all(model, w, test, priors);
+    let test_ll = mean_log_lik(&segmentations, test, p_sigma);
+    let library: Vec<Vec<f32>> = model.library(w).iter().map(|s| stdz.invert(s)).collect();
+    let conditioning = model.conditioning();
+    let skill_seqs: Vec<Vec<usize>> = segmentations
+        .iter()
+        .map(|s| s.segments.iter().map(|g| g.2).collect())
+        .collect();
+    let empirical_transitions =
+        metrics::row_normalize(&metrics::transition_counts(&skill_seqs, model.cfg.skills));
+    let mut m = Metrics {
+        test_ll,
+        ..Default::default()
+    };
+    let truths: Option<Vec<&GroundTruth>> = data.test.iter().map(|t| t.truth.as_ref()).collect();
+    if let Some(truths) = truths {
+        score_against_truth(
+            &mut m,
+            &segmentations,
+            &truths,
+            &library,
+            &conditioning,
+            model,
+            data,
+        );
+    }
+    Evaluation {
+        metrics: m,
+        segmentations,
+        library,
+        conditioning,
+        empirical_transitions,
+    }
+}
+
+/// Segments every test trajectory in chunks of [`CHUNK`].
+pub fn segment_all(model: &Skid, w: &[C2], inputs: &Inputs, priors: Priors) -> Vec<Segmentation> {
+    let mut out = Vec::with_capacity(inputs.n);
+    let row = inputs.steps * inputs.dim;
+    for start in (0..inputs.n).step_by(CHUNK) {
+        let idx: Vec<usize> = (start..(start + CHUNK).min(inputs.n)).collect();
+        let (x, p) = inputs.gather(&idx);
+        let pass = model.forward::<Pcg64>(w, &x, &p, idx.len(), Sampling::Eval, priors);
+        let canvas = pass.canvas.as_vec();
+        for r in 0..idx.len() {
+            let segments = pass
+                .segments
+                .iter()
+                .map(|it| it[r])
+                .filter(|s| s.active)
+                .map(|s| (s.a, s.b, s.skill))
+                .collect();
+            out.push(Segmentation {
+                segments,
+                canvas: canvas[r * row..(r + 1) * row].to_vec(),
+            });
+        }
+    }
+    out
+}
+
+/// Mean Gaussian log-likelihood with constants of the reconstructions.
+fn mean_log_lik(segs: &[Segmentation], inputs: &Inputs, sigma: f64) -> f64 {
+    let row = inputs.steps * inputs.dim;
+    let constant = row as f64 * (sigma.ln() + 0.5 * (2.0 * std::f64::consts::PI).ln());
+    let total: f64 = segs
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let x = &inputs.x[i * row..(i + 1) * row];
+            let sq: f64 = x
+                .iter()
+                .zip(&s.canvas)
+                .map(|(a, b)| ((a - b) as f64 / sigma).powi(2))
+                .sum();
+            -0.5 * sq - constant
+        })
+        .sum();
+    total / segs.len().max(1) as f64
+}
+
+/// Internal boundaries of a segmentation in steps: the end of every active segment but the last.
+pub fn boundaries(seg: &Segmentation, steps: usize) -> Vec<f64> {
+    let n = seg.segments.len();
+    seg.segments
+        .iter()
+        .take(n.saturating_sub(1))
+        .map(|s| s.1 as f64 * (steps - 1) as f64)
+        .collect()
+}
+
+/// Skill label of every step: the active segment whose window holds it (the last one past its end).
+pub fn step_labels(seg: &Segmentation, steps: usize) -> Vec<usize> {
+    let scale = (steps - 1) as f32;
+    (0..steps)
+        .map(|t| {
+            let hit = seg.segments.iter().find(|s| (t as f32) < s.1 * scale);
+            hit.or(seg.segments.last()).map_or(0, |s| s.2)
+        })
+        .collect()
+}
+
+/// Ground-truth skill label of every step.
+pub fn true_step_labels(gt: &GroundTruth, steps: usize) -> Vec<usize> {
+    (0..steps)
+        .map(|t| gt.skills[gt.boundaries.iter().filter(|&&b| b <= t).count()])
+        .collect()
+}
+
+fn score_against_truth(
+    m: &mut Metrics,
+    segs: &[Segmentation],
+    truths: &[&GroundTruth],
+    library: &[Vec<f32>],
+    conditioning: &[Vec<f64>],
+    model: &Skid,
+    data: &Dataset,
+) {
+    let steps = data.steps;
+    let pred_b: Vec<Vec<f64>> = segs.iter().map(|s| boundaries(s, steps)).collect();
+    let true_b: Vec<Vec<usize>> = truths.iter().map(|g| g.boundaries.clone()).collect();
+    m.boundary_f1 = Some(metrics::boundary_f1(&pred_b, &true_b, BOUNDARY_TOLERANCE).f1);
+    let pred_n: Vec<usize> = segs.iter().map(|s| s.segments.len()).collect();
+    let true_n: Vec<usize> = truths.iter().map(|g| g.skills.len()).collect();
+    m.segment_accuracy = Some(metrics::segment_count_accuracy(&pred_n, &true_n));
+    let pred_l: Vec<Vec<usize>> = segs.iter().map(|s| step_labels(s, steps)).collect();
+    let true_l: Vec<Vec<usize>> = truths.iter().map(|g| true_step_labels(g, steps)).collect();
+    let labels = metrics::label_accuracy(&pred_l, &true_l, model.cfg.skills, data.true_skills);
+    m.label_accuracy = Some(labels.accuracy);
+    if !data.goal_positions.is_empty() {
+        let dim = data.dim;
+        let ends: Vec<(Vec<f64>, Vec<f64>)> = library
+            .iter()
+            .map(|s| {
+                let first = s[..dim].iter().map(|&v| v as f64).collect();
+                let last = s[s.len() - dim..].iter().map(|&v| v as f64).collect();
+                (first, last)
+            })
+            .collect();
+        let tol = metrics::default_skill_tolerance(&data.goal_positions);
+        m.missed_skills = Some(metrics::missed_skills(&ends, &data.goal_positions, tol).missed);
+    }
+    let true_seqs: Vec<Vec<usize>> = truths.iter().map(|g| g.skills.clone()).collect();
+    let true_trans =
+        metrics::row_normalize(&metrics::transition_counts(&true_seqs, data.true_skills));
+    m.conditioning_error = metrics::conditioning_error(conditioning, &labels.mapping, &true_trans);
+}

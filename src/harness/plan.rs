@@ -1,0 +1,310 @@
+//! A spec expands into jobs: sweep points × seeds, each a fully resolved
+//! [`RunConfig`] whose SHA-256 is the job's id.
+//!
+//! A job's run seed is derived from (spec name, sweep point, seed index) and
+//! nothing else, so no worker, shard or machine can change it.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde_json::Value as J;
+use sha2::{Digest, Sha256};
+use thiserror::Error;
+
+use super::spec::{lookup, Problem, Spec, SpecError};
+use crate::config::RunConfig;
+
+/// One run: a resolved config and where it sits in its spec.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Job {
+    /// SHA-256 (hex) of the canonical JSON of `config`.
+    pub id: String,
+    pub spec: String,
+    pub seed_index: u64,
+    /// Sweep path → value of this job, in the spec's axis order.
+    pub point: Vec<(String, J)>,
+    pub config: RunConfig,
+}
+
+/// Every job of a spec (after `--seeds`, `--iterations` and `--shard`), in plan order.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub spec: String,
+    pub jobs: Vec<Job>,
+}
+
+/// Command-line changes to a spec's plan.
+#[derive(Clone, Debug, Default)]
+pub struct PlanOptions {
+    /// Keep only seed indices in this half-open range.
+    pub seeds: Option<SeedRange>,
+    /// Train this many iterations (schedules scaled to match); enters the job id.
+    pub iterations: Option<u64>,
+    pub shard: Option<Shard>,
+}
+
+/// `A..B` (half-open, like Rust) or a single index `A`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SeedRange {
+    pub start: u64,
+    pub end: u64,
+}
+
+/// `I/N`: the I-th (1-based) of N disjoint slices of a plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: u64,
+    pub count: u64,
+}
+
+#[derive(Debug, Error, PartialEq)]
+#[error("`{text}` is not {what}")]
+pub struct ArgError {
+    text: String,
+    what: &'static str,
+}
+
+impl FromStr for SeedRange {
+    type Err = ArgError;
+    fn from_str(s: &str) -> Result<Self, ArgError> {
+        let err = || ArgError {
+            text: s.into(),
+            what: "a seed range: give `A..B` (A included, B not, A < B) or one index `A`",
+        };
+        let (start, end) = match s.split_once("..") {
+            Some((a, b)) => (
+                a.trim().parse().map_err(|_| err())?,
+                b.trim().parse().map_err(|_| err())?,
+            ),
+            None => {
+                let a: u64 = s.trim().parse().map_err(|_| err())?;
+                (a, a + 1)
+            }
+        };
+        if start < end {
+            Ok(SeedRange { start, end })
+        } else {
+            Err(err())
+        }
+    }
+}
+
+impl FromStr for Shard {
+    type Err = ArgError;
+    fn from_str(s: &str) -> Result<Self, ArgError> {
+        let err = || ArgError {
+            text: s.into(),
+            what: "a shard: give `I/N` with 1 <= I <= N",
+        };
+        let (i, n) = s.split_once('/').ok_or_else(err)?;
+        let (index, count): (u64, u64) = (
+            i.trim().parse().map_err(|_| err())?,
+            n.trim().parse().map_err(|_| err())?,
+        );
+        if index >= 1 && index <= count {
+            Ok(Shard { index, count })
+        } else {
+            Err(err())
+        }
+    }
+}
+
+impl fmt::Display for Shard {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl Plan {
+    /// Expands and checks every job of `spec`. Every job is resolved and validated,
+    /// including those another shard will run, so all shards accept or reject a spec alike.
+    pub fn new(spec: &Spec, opts: &PlanOptions) -> Result<Plan, SpecError> {
+        let seeds: Vec<u64> = match opts.seeds {
+            None => spec.seeds.clone(),
+            Some(r) => spec
+                .seeds
+                .iter()
+                .copied()
+                .filter(|s| (r.start..r.end).contains(s))
+                .collect(),
+        };
+        if seeds.is_empty() {
+            let problem = format!(
+                "--seeds {}..{} selects none of the spec's seed indices {:?}",
+                opts.seeds.map_or(0, |r| r.start),
+                opts.seeds.map_or(0, |r| r.end),
+                spec.seeds
+            );
+            return Err(SpecError::At {
+                file: spec.path.display().to_string(),
+                line: 0,
+                column: 0,
+                key: "seeds".into(),
+                problem,
+            });
+        }
+        let mut jobs = Vec::new();
+        for point in grid(spec) {
+            for &seed_index in &seeds {
+                jobs.push(
+                    resolve(spec, &point, seed_index, opts.iterations)
+                        .map_err(|p| p.in_file(&spec.path))?,
+                );
+            }
+        }
+        if let Some(s) = opts.shard {
+            jobs = jobs
+                .into_iter()
+                .enumerate()
+                .filter(|(i, _)| *i as u64 % s.count == s.index - 1)
+                .map(|(_, j)| j)
+                .collect();
+        }
+        Ok(Plan {
+            spec: spec.name.clone(),
+            jobs,
+        })
+    }
+}
+
+/// All sweep points as value indices per axis, first axis outermost.
+fn grid(spec: &Spec) -> Vec<Vec<usize>> {
+    let mut points = vec![Vec::new()];
+    for axis in &spec.sweep {
+        points = points
+            .into_iter()
+            .flat_map(|p| (0..axis.values.len()).map(move |i| [p.clone(), vec![i]].concat()))
+            .collect();
+    }
+    points
+}
+
+fn set_path(tree: &mut J, path: &str, value: J) {
+    let mut here = tree;
+    for seg in path.split('.') {
+        here = &mut here[seg];
+    }
+    *here = value;
+}
+
+/// The run seed of a job: the first 53 bits of SHA-256 over (spec, point, index),
+/// so any JSON reader holds it exactly.
+pub fn derive_seed(spec: &str, point: &[(String, J)], seed_index: u64) -> u64 {
+    let point: serde_json::Map<String, J> = point.iter().cloned().collect();
+    let key = serde_json::json!({ "spec": spec, "point": point, "seed_index": seed_index });
+    let digest = Sha256::digest(canonical_json(&key).as_bytes());
+    u64::from_be_bytes(digest[..8].try_into().expect("8 bytes")) >> 11
+}
+
+fn resolve(
+    spec: &Spec,
+    point: &[usize],
+    seed_index: u64,
+    iterations: Option<u64>,
+) -> Result<Job, Problem> {
+    let mut tree = spec.base.clone();
+    let mut values = Vec::new();
+    for (axis, &i) in spec.sweep.iter().zip(point) {
+        set_path(&mut tree, &axis.path, axis.values[i].clone());
+        values.push((axis.path.clone(), axis.values[i].clone()));
+    }
+    let sweep_loc = |field: &str| {
+        spec.sweep
+            .iter()
+            .zip(point)
+            .find(|(a, _)| {
+                field
+                    .split('/')
+                    .any(|f| f == a.path || f.starts_with(&format!("{}.", a.path)))
+            })
+            .map(|(a, &i)| a.value_locs[i])
+    };
+    let mut config = deserialize(spec, &tree)?;
+    config.train.seed = derive_seed(&spec.name, &values, seed_index);
+    if let Some(it) = iterations {
+        shorten(&mut config, it);
+    }
+    config
+        .validate()
+        .map_err(|e| spec.config_problem(&e, sweep_loc(&e.field)))?;
+    Ok(Job {
+        id: job_id(&config),
+        spec: spec.name.clone(),
+        seed_index,
+        point: values,
+        config,
+    })
+}
+
+/// `--iterations I`: train I iterations, with every schedule shortened in proportion
+/// (Table I's schedules span the whole run), so a quick look is the same experiment compressed.
+fn shorten(config: &mut RunConfig, iterations: u64) {
+    let t = &mut config.train;
+    let old = t.iterations.max(1) as f64;
+    for s in [&mut t.c_d, &mut t.c_s, &mut t.temperature] {
+        s.iterations = (s.iterations as f64 * iterations as f64 / old).round() as u64;
+    }
+    t.iterations = iterations;
+}
+
+/// The merged tree as a [`RunConfig`]; a type the merge could not check (e.g. a
+/// fixed-length list) is blamed on the first spec leaf that alone breaks the preset.
+fn deserialize(spec: &Spec, tree: &J) -> Result<RunConfig, Problem> {
+    let err = match serde_json::from_value::<RunConfig>(tree.clone()) {
+        Ok(c) => return Ok(c),
+        Err(e) => e,
+    };
+    for (path, loc) in &spec.set_at {
+        let mut alone = spec.preset.clone();
+        let Ok(v) = lookup(tree, path, *loc) else {
+            continue;
+        };
+        set_path(&mut alone, path, v.clone());
+        if let Err(e) = serde_json::from_value::<RunConfig>(alone) {
+            return Err(Problem {
+                loc: *loc,
+                key: path.clone(),
+                problem: format!("not allowed here: {e}"),
+            });
+        }
+    }
+    Err(Problem {
+        loc: spec.dataset_loc,
+        key: "(config)".into(),
+        problem: format!("the resolved config is not a valid run config: {err}"),
+    })
+}
+
+/// JSON with object keys sorted at every depth and no whitespace: the form hashed into job ids.
+pub fn canonical_json(v: &J) -> String {
+    match v {
+        J::Object(obj) => {
+            let mut keys: Vec<&String> = obj.keys().collect();
+            keys.sort();
+            let body: Vec<String> = keys
+                .iter()
+                .map(|k| format!("{}:{}", J::String((*k).clone()), canonical_json(&obj[*k])))
+                .collect();
+            format!("{{{}}}", body.join(","))
+        }
+        J::Array(items) => format!(
+            "[{}]",
+            items
+                .iter()
+                .map(canonical_json)
+                .collect::<Vec<_>>()
+                .join(",")
+        ),
+        other => other.to_string(),
+    }
+}
+
+/// The SHA-256 (hex) of a config's canonical JSON.
+pub fn job_id(config: &RunConfig) -> String {
+    let tree = serde_json::to_value(config).expect("a RunConfig serialises to JSON");
+    hex(&Sha256::digest(canonical_json(&tree).as_bytes()))
+}
+
+pub(crate) fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}

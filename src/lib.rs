@@ -1,0 +1,13 @@
+//! SKID: skill discovery from raw trajectories (Tanneberg et al., RA-L 2021).
+//!
+//! One concept per module: `data` (data sets and ground truth), `model` (Sec. II-A,
+//! Fig. 2b), `objective` (Eq. elbo_capacities), `training` (the loop), `evaluation`
+//! (metrics), `config` (Table I), and `cli` (a thin layer over the rest).
+pub mod cli;
+pub mod config;
+pub mod data;
+pub mod evaluation;
+pub mod harness;
+pub mod model;
+pub mod objective;
+pub mod training;

@@ -1,0 +1,75 @@
+//! Dynamically shaped layers on dfdx tensors: affine maps and ELU.
+//!
+//! Sizes are run-time values (the S-sweep uses one binary for S = 2..16).
+
+use dfdx::prelude::*;
+use dfdx::tensor::Tape as _;
+
+pub type Tape = OwnedTape<f32, Cpu>;
+pub type T2 = Tensor<(usize, usize), f32, Cpu, Tape>;
+pub type C2 = Tensor<(usize, usize), f32, Cpu>;
+
+/// `x W + b` for x (M, in), W (in, out), b (1, out).
+pub fn affine(x: T2, w: &C2, b: &C2) -> T2 {
+    let m = x.shape().0;
+    let out = w.shape().1;
+    let xw = x.matmul(w.clone());
+    xw + b
+        .clone()
+        .reshape_like(&(out,))
+        .broadcast_like::<(usize, usize), Axis<0>>(&(m, out))
+}
+
+/// ELU, `x` for x > 0 and `exp(x) − 1` otherwise; dfdx 0.13 has none, so this is
+/// one op with its backward `1` resp. `y + 1`.
+pub fn elu(x: T2) -> T2 {
+    let shape = *x.shape();
+    let (x, mut tape) = x.split_tape();
+    let y: Vec<f32> = x
+        .as_vec()
+        .iter()
+        .map(|&v| if v > 0.0 { v } else { v.exp_m1() })
+        .collect();
+    let out = x.device().tensor_from_vec(y.clone(), shape);
+    let (gx, go) = (x.ghost(), out.ghost());
+    tape.add_backward_op(move |grads| {
+        let g_out = grads.get_or_alloc_mut(&go)?.to_vec();
+        let g_in = grads.get_or_alloc_mut(&gx)?;
+        for ((gi, go), yv) in g_in.iter_mut().zip(g_out).zip(y) {
+            *gi += go * if yv > 0.0 { 1.0 } else { yv + 1.0 };
+        }
+        Ok(())
+    });
+    out.put_tape(tape)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn elu_values_and_gradient() {
+        let dev = Cpu::default();
+        let x = dev.tensor_from_vec(vec![-1.0f32, 0.5, -0.2, 2.0], (2, 2));
+        let y = elu(x.leaky_traced());
+        let yv = y.as_vec();
+        assert!((yv[0] - ((-1f32).exp() - 1.0)).abs() < 1e-6 && yv[1] == 0.5);
+        let grads = y.sum().backward();
+        let g = grads.get(&x).as_vec();
+        assert!(
+            (g[0] - (-1f32).exp()).abs() < 1e-6
+                && g[1] == 1.0
+                && (g[2] - (-0.2f32).exp()).abs() < 1e-6
+        );
+    }
+
+    #[test]
+    fn affine_adds_the_bias_to_every_row() {
+        let dev = Cpu::default();
+        let x = dev.tensor_from_vec(vec![1.0f32, 2.0, 3.0, 4.0], (2, 2));
+        let w = dev.tensor_from_vec(vec![1.0f32, 0.0, 0.0, 1.0], (2, 2));
+        let b = dev.tensor_from_vec(vec![10.0f32, 20.0], (1, 2));
+        let y = affine(x.leaky_traced(), &w, &b);
+        assert_eq!(y.as_vec(), vec![11.0, 22.0, 13.0, 24.0]);
+    }
+}

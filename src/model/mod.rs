@@ -1,0 +1,520 @@
+//! The SKID model, paper Sec. II-A and Fig. 2b.
+//!
+//! Per iteration n = 1..N_max, for every row (trajectory b, importance sample k):
+//! 1. inference RNN `h_n = tanh(W_x p(tau) + W_h h_{n-1} + W_z z_d^{n-1} + W_c c_{n-1} + b)`,
+//!    output layer (linear size, ELU, then 2) giving `mu`, `log sigma`;
+//! 2. `z_d = sigmoid(mu + sigma eps)` (mean in evaluation);
+//! 3. extract the window `[c_{n-1}, min(c_{n-1} + z_d, 1)]` of tau with the spatial
+//!    transformer, as a stop-gradient copy (docs/model.md, "detached library input");
+//! 4. skill library: encoder L·D → 30 → 15 → S logits, plus the conditioning
+//!    layer on `z_s^{n-1}` (no bias); `z_s` ~ Gumbel-softmax(logits, omega) in
+//!    training, hard one-hot argmax in evaluation; decoder S → 15 → 30 → L·D with
+//!    `z_s` concatenated to every layer's input (skip connections);
+//! 5. insert the decoded sub-trajectory into the canvas on `[c_{n-1}, c_n)`;
+//! 6. rows whose `c_{n-1}` reached t_eps are masked from iteration n on.
+//!
+//! All N_max iterations run batched over all rows; masks, not loops, pick N.
+
+pub mod layers;
+pub mod params;
+pub mod preprocess;
+pub mod st;
+
+use dfdx::prelude::*;
+use rand::Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+use crate::config::ModelConfig;
+use crate::objective::{gaussian_log_lik, kl_normal};
+use layers::{affine, elu, C2, T2};
+pub use params::{AdamW, ParamStore};
+use st::{Dims, Edges};
+
+type T1 = Tensor<(usize,), f32, Cpu, layers::Tape>;
+
+/// Parameter indices of one affine layer; `skip` multiplies `z_s` (decoder skip connection).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+struct Lin {
+    w: usize,
+    b: usize,
+    skip: Option<usize>,
+}
+
+/// Where each layer's parameters sit in the [`ParamStore`].
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Layout {
+    rnn_x: Lin,
+    rnn_h: usize,
+    rnn_zd: usize,
+    rnn_c: usize,
+    out1: Lin,
+    out2: Lin,
+    enc: [Lin; 3],
+    cond: usize,
+    dec: [Lin; 3],
+}
+
+/// The SKID model: sizes plus parameters.
+#[derive(Clone, Debug)]
+pub struct Skid {
+    pub cfg: ModelConfig,
+    /// T and D of the data the model is built for.
+    pub steps: usize,
+    pub dim: usize,
+    pub store: ParamStore,
+    layout: Layout,
+}
+
+/// How latents are drawn in a forward pass.
+pub enum Sampling<'a, R: Rng> {
+    /// Training: K reparameterised samples per trajectory, Gumbel-softmax at temperature omega.
+    Train {
+        k: usize,
+        temperature: f32,
+        rng: &'a mut R,
+    },
+    /// Evaluation: one sample, `z_d` at its mean, hard one-hot `z_s`.
+    Eval,
+}
+
+/// One forward pass over a batch: taped terms for the objective, and plain
+/// values of the segmentation for evaluation.
+pub struct Pass {
+    /// Rows M = B·K, ordered trajectory-major.
+    pub rows: usize,
+    pub k: usize,
+    /// Reconstructed trajectory tilde-tau (M, T·D), standardised units.
+    pub canvas: T2,
+    /// Σ over active iterations of the skill VAE log-likelihood (no constants), (M,).
+    pub rec_vae: T1,
+    /// Σ over active iterations of KL(q(z_d) || p(z_d)), (M,).
+    pub kl_d: T1,
+    /// Σ over active iterations and rows of the skill posterior q(z_s), (S,).
+    pub q_sum: T1,
+    /// Number of active (row, iteration) pairs.
+    pub active_count: f64,
+    /// Per iteration n and row r: window bounds (a, b) as fractions, whether active, the skill used.
+    pub segments: Vec<Vec<Segment>>,
+    /// Zero-valued scalar that carries the tapes of branches that reach no term.
+    pub anchor: Tensor<(), f32, Cpu, layers::Tape>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    pub a: f32,
+    pub b: f32,
+    pub active: bool,
+    pub skill: usize,
+}
+
+/// Per-row state carried from one iteration to the next.
+struct Carry {
+    h: T2,
+    zd: T2,
+    c: T2,
+    zs: Option<T2>,
+    c_val: Vec<f32>,
+}
+
+impl Skid {
+    /// Builds a model for data of `steps` × `dim`, parameters drawn with PyTorch's
+    /// default bound U(±1/√fan_in) from `rng`.
+    pub fn new(cfg: &ModelConfig, steps: usize, dim: usize, rng: &mut impl Rng) -> Self {
+        let mut s = ParamStore::default();
+        let (h, lin, sk) = (cfg.hidden, cfg.linear, cfg.skills);
+        let ld = cfg.sub_steps * dim;
+        let (e1, e2) = (cfg.vae_hidden[0], cfg.vae_hidden[1]);
+        let mut add = |name: &str, r: usize, c: usize, fan_in: usize| {
+            s.add(name, r, c, 1.0 / (fan_in as f32).sqrt(), rng)
+        };
+        let rnn_fan = steps + h + 2;
+        let rnn_x = Lin {
+            w: add("rnn.w_x", steps, h, rnn_fan),
+            b: add("rnn.b", 1, h, rnn_fan),
+            skip: None,
+        };
+        let rnn_h = add("rnn.w_h", h, h, rnn_fan);
+        let rnn_zd = add("rnn.w_zd", 1, h, rnn_fan);
+        let rnn_c = add("rnn.w_c", 1, h, rnn_fan);
+        let out1 = Lin {
+            w: add("out.w1", h, lin, h),
+            b: add("out.b1", 1, lin, h),
+            skip: None,
+        };
+        let out2 = Lin {
+            w: add("out.w2", lin, 2, lin),
+            b: add("out.b2", 1, 2, lin),
+            skip: None,
+        };
+        let enc = [
+            Lin {
+                w: add("enc.w1", ld, e1, ld),
+                b: add("enc.b1", 1, e1, ld),
+                skip: None,
+            },
+            Lin {
+                w: add("enc.w2", e1, e2, e1),
+                b: add("enc.b2", 1, e2, e1),
+                skip: None,
+            },
+            Lin {
+                w: add("enc.w3", e2, sk, e2),
+                b: add("enc.b3", 1, sk, e2),
+                skip: None,
+            },
+        ];
+        let cond = add("cond.w", sk, sk, sk);
+        let dec = [
+            Lin {
+                w: add("dec.w1", sk, e2, sk),
+                b: add("dec.b1", 1, e2, sk),
+                skip: None,
+            },
+            Lin {
+                w: add("dec.w2", e2, e1, e2 + sk),
+                b: add("dec.b2", 1, e1, e2 + sk),
+                skip: Some(add("dec.w2_skip", sk, e1, e2 + sk)),
+            },
+            Lin {
+                w: add("dec.w3", e1, ld, e1 + sk),
+                b: add("dec.b3", 1, ld, e1 + sk),
+                skip: Some(add("dec.w3_skip", sk, ld, e1 + sk)),
+            },
+        ];
+        let layout = Layout {
+            rnn_x,
+            rnn_h,
+            rnn_zd,
+            rnn_c,
+            out1,
+            out2,
+            enc,
+            cond,
+            dec,
+        };
+        Self {
+            cfg: cfg.clone(),
+            steps,
+            dim,
+            store: s,
+            layout,
+        }
+    }
+
+    fn dims(&self) -> Dims {
+        Dims {
+            steps: self.steps,
+            sub: self.cfg.sub_steps,
+            dim: self.dim,
+        }
+    }
+
+    /// Wraps every parameter in a dfdx tensor for one pass; gradients are keyed by these.
+    pub fn tensors(&self, dev: &Cpu) -> Vec<C2> {
+        self.store
+            .params
+            .iter()
+            .map(|p| dev.tensor_from_vec(p.data.clone(), (p.rows, p.cols)))
+            .collect()
+    }
+
+    /// The forward pass over `batch` trajectories: `x` (B × T·D) standardised
+    /// data, `p` (B × T) the preprocessed RNN input p(tau).
+    pub fn forward<R: Rng>(
+        &self,
+        w: &[C2],
+        x: &[f32],
+        p: &[f32],
+        batch: usize,
+        mut sampling: Sampling<R>,
+        priors: Priors,
+    ) -> Pass {
+        let dev = w[0].device().clone();
+        let dims = self.dims();
+        let k = match &sampling {
+            Sampling::Train { k, .. } => *k,
+            Sampling::Eval => 1,
+        };
+        let m = batch * k;
+        let (l, s) = (&self.layout, self.cfg.skills);
+        let taped = |t: C2| t.put_tape(layers::Tape::default());
+        let zeros = |cols: usize| dev.zeros_like(&(m, cols));
+
+        // W_x p(tau) + b is the same for all K samples and all iterations: once per trajectory.
+        let p_t = taped(dev.tensor_from_vec(p.to_vec(), (batch, self.steps)));
+        let xp = affine(p_t, &w[l.rnn_x.w], &w[l.rnn_x.b]);
+        let rows: Vec<usize> = (0..m).map(|r| r / k).collect();
+        let xp = xp.gather(dev.tensor_from_vec(rows.clone(), (m,)));
+
+        let mut carry = Carry {
+            h: taped(zeros(self.cfg.hidden)),
+            zd: taped(zeros(1)),
+            c: taped(zeros(1)),
+            zs: None,
+            c_val: vec![0.0; m],
+        };
+        let mut canvas = taped(zeros(self.steps * self.dim));
+        let taped1 = |t: Tensor<(usize,), f32, Cpu>| t.put_tape(layers::Tape::default());
+        let mut rec_vae = taped1(dev.zeros_like(&(m,)));
+        let mut kl_d = taped1(dev.zeros_like(&(m,)));
+        let mut q_sum = taped1(dev.zeros_like(&(s,)));
+        let mut active_count = 0.0;
+        let mut segments = Vec::with_capacity(self.cfg.n_max);
+
+        for n in 0..self.cfg.n_max {
+            let mask: Vec<f32> = carry
+                .c_val
+                .iter()
+                .map(|&c| {
+                    if n == 0 || (c as f64) < self.cfg.t_eps {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            active_count += mask.iter().sum::<f32>() as f64;
+            let mask_t = dev.tensor_from_vec(mask.clone(), (m,));
+
+            // 1. inference RNN and output layer.
+            let pre = xp.retaped::<layers::Tape>()
+                + carry.h.matmul(w[l.rnn_h].clone())
+                + carry.zd.matmul(w[l.rnn_zd].clone())
+                + carry.c.retaped::<layers::Tape>().matmul(w[l.rnn_c].clone());
+            let h = pre.tanh();
+            let o1 = elu(affine(
+                h.retaped::<layers::Tape>(),
+                &w[l.out1.w],
+                &w[l.out1.b],
+            ));
+            let o = affine(o1, &w[l.out2.w], &w[l.out2.b]);
+            let mu = o
+                .retaped::<layers::Tape>()
+                .slice((0..m, 0..1))
+                .realize::<(usize, usize)>();
+            let log_sigma = o.slice((0..m, 1..2)).realize::<(usize, usize)>();
+
+            // 2. duration z_d = sigmoid(zt), zt ~ N(mu, sigma^2) reparameterised.
+            let zt = match &mut sampling {
+                Sampling::Train { rng, .. } => {
+                    let eps: Vec<f32> = (0..m).map(|_| StandardNormal.sample(rng)).collect();
+                    mu.retaped::<layers::Tape>()
+                        + log_sigma.retaped::<layers::Tape>().exp()
+                            * dev.tensor_from_vec(eps, (m, 1))
+                }
+                Sampling::Eval => mu.retaped::<layers::Tape>(),
+            };
+            let zd = zt.sigmoid();
+            let kl = kl_normal(mu, log_sigma, priors.mu_d, priors.sigma_d).reshape_like(&(m,));
+            kl_d = kl_d + kl * mask_t.clone();
+
+            // Window [a, b] with b = min(a + z_d, 1); c_n = b.
+            let a = carry.c;
+            let sum = a.retaped::<layers::Tape>() + zd.retaped::<layers::Tape>();
+            let sum_val = sum.as_vec();
+            let b = sum.minimum(dev.ones_like(&(m, 1)));
+            let (av, bv) = (a.as_vec(), b.as_vec());
+
+            // 3. extract, detached: the library sees tau_bar as data (docs/model.md).
+            let tau_bar = self.extract(x, &rows, &av, &bv);
+            let tau_bar_t = dev.tensor_from_vec(tau_bar, (m, dims.sub * dims.dim));
+
+            // 4. skill library: encoder, conditioning, Gumbel-softmax, decoder.
+            let e1 = elu(affine(
+                taped(tau_bar_t.clone()),
+                &w[l.enc[0].w],
+                &w[l.enc[0].b],
+            ));
+            let e2 = elu(affine(e1, &w[l.enc[1].w], &w[l.enc[1].b]));
+            let mut logits = affine(e2, &w[l.enc[2].w], &w[l.enc[2].b]);
+            if let Some(zs_prev) = carry.zs.take() {
+                logits = logits + zs_prev.matmul(w[l.cond].clone());
+            }
+            let q = logits.retaped::<layers::Tape>().softmax::<Axis<1>>();
+            let mask_s = mask_t
+                .clone()
+                .broadcast_like::<(usize, usize), Axis<1>>(&(m, s));
+            q_sum = q_sum + (q * mask_s).sum::<(usize,), Axis<0>>();
+            let (zs, skills) = self.sample_skill(logits, &mut sampling, &dev);
+
+            let d1 = elu(affine(
+                zs.retaped::<layers::Tape>(),
+                &w[l.dec[0].w],
+                &w[l.dec[0].b],
+            ));
+            let d2 = elu(affine(d1, &w[l.dec[1].w], &w[l.dec[1].b])
+                + zs.retaped::<layers::Tape>()
+                    .matmul(w[l.dec[1].skip.unwrap()].clone()));
+            let x_hat = affine(d2, &w[l.dec[2].w], &w[l.dec[2].b])
+                + zs.retaped::<layers::Tape>()
+                    .matmul(w[l.dec[2].skip.unwrap()].clone());
+            rec_vae = rec_vae
+                + gaussian_log_lik(
+                    x_hat.retaped::<layers::Tape>(),
+                    &tau_bar_t,
+                    priors.vae_sigma,
+                ) * mask_t;
+
+            // 5. insert into the canvas.
+            let edges: Vec<Edges> = sum_val
+                .iter()
+                .map(|&v| Edges {
+                    open_start: n == 0,
+                    open_end: v >= 1.0,
+                })
+                .collect();
+            canvas =
+                canvas + st::insert(x_hat, a, b.retaped::<layers::Tape>(), &edges, &mask, dims);
+
+            segments.push(
+                (0..m)
+                    .map(|r| Segment {
+                        a: av[r],
+                        b: bv[r],
+                        active: mask[r] > 0.0,
+                        skill: skills[r],
+                    })
+                    .collect(),
+            );
+            carry = Carry {
+                h,
+                zd,
+                c: b,
+                zs: Some(zs),
+                c_val: bv,
+            };
+        }
+        // Tapes that reach no term (the last carry, the shared RNN input) join with weight 0.
+        let mut anchor =
+            xp.sum() * 0.0 + carry.h.sum() * 0.0 + carry.zd.sum() * 0.0 + carry.c.sum() * 0.0;
+        if let Some(zs) = carry.zs {
+            anchor = anchor + zs.sum() * 0.0;
+        }
+        Pass {
+            rows: m,
+            k,
+            canvas,
+            rec_vae,
+            kl_d,
+            q_sum,
+            active_count,
+            segments,
+            anchor,
+        }
+    }
+
+    /// Extracts every row's window from its trajectory (plain values, no tape).
+    fn extract(&self, x: &[f32], rows: &[usize], a: &[f32], b: &[f32]) -> Vec<f32> {
+        let dims = self.dims();
+        let (row_in, row_out) = (dims.steps * dims.dim, dims.sub * dims.dim);
+        let mut out = vec![0f32; rows.len() * row_out];
+        for (r, &traj) in rows.iter().enumerate() {
+            let tau = &x[traj * row_in..(traj + 1) * row_in];
+            st::extract_forward(
+                tau,
+                a[r],
+                b[r],
+                dims,
+                &mut out[r * row_out..(r + 1) * row_out],
+            );
+        }
+        out
+    }
+
+    /// z_s: Gumbel-softmax sample in training, hard one-hot argmax in evaluation.
+    /// Returns the sample and, per row, the skill it selects (its argmax).
+    fn sample_skill<R: Rng>(
+        &self,
+        logits: T2,
+        sampling: &mut Sampling<R>,
+        dev: &Cpu,
+    ) -> (T2, Vec<usize>) {
+        let (m, s) = *logits.shape();
+        match sampling {
+            Sampling::Train {
+                temperature, rng, ..
+            } => {
+                let g: Vec<f32> = (0..m * s)
+                    .map(|_| -(-(rng.gen::<f32>().max(1e-20)).ln()).ln())
+                    .collect();
+                let y = ((logits + dev.tensor_from_vec(g, (m, s))) * (1.0 / *temperature))
+                    .softmax::<Axis<1>>();
+                let skills = argmax_rows(&y.as_vec(), s);
+                (y, skills)
+            }
+            Sampling::Eval => {
+                let skills = argmax_rows(&logits.as_vec(), s);
+                let mut onehot = vec![0f32; m * s];
+                skills
+                    .iter()
+                    .enumerate()
+                    .for_each(|(r, &j)| onehot[r * s + j] = 1.0);
+                (
+                    dev.tensor_from_vec(onehot, (m, s))
+                        .put_tape(layers::Tape::default()),
+                    skills,
+                )
+            }
+        }
+    }
+
+    /// Decodes each skill's one-hot into its L × D sub-trajectory (standardised units).
+    pub fn library(&self, w: &[C2]) -> Vec<Vec<f32>> {
+        let dev = w[0].device().clone();
+        let (l, s) = (&self.layout, self.cfg.skills);
+        let mut eye = vec![0f32; s * s];
+        (0..s).for_each(|i| eye[i * s + i] = 1.0);
+        let zs = dev
+            .tensor_from_vec(eye, (s, s))
+            .put_tape(layers::Tape::default());
+        let d1 = elu(affine(
+            zs.retaped::<layers::Tape>(),
+            &w[l.dec[0].w],
+            &w[l.dec[0].b],
+        ));
+        let d2 = elu(affine(d1, &w[l.dec[1].w], &w[l.dec[1].b])
+            + zs.retaped::<layers::Tape>()
+                .matmul(w[l.dec[1].skip.unwrap()].clone()));
+        let x_hat = affine(d2, &w[l.dec[2].w], &w[l.dec[2].b])
+            + zs.matmul(w[l.dec[2].skip.unwrap()].clone());
+        x_hat
+            .as_vec()
+            .chunks(self.cfg.sub_steps * self.dim)
+            .map(|c| c.to_vec())
+            .collect()
+    }
+
+    /// The conditioning layer as a row-stochastic S × S matrix: row i = softmax of the
+    /// logits it adds after skill i (row = previous skill, column = next).
+    pub fn conditioning(&self) -> Vec<Vec<f64>> {
+        let p = &self.store.params[self.layout.cond];
+        p.data
+            .chunks(p.cols)
+            .map(|row| {
+                let mx = row.iter().cloned().fold(f32::MIN, f32::max) as f64;
+                let e: Vec<f64> = row.iter().map(|&v| (v as f64 - mx).exp()).collect();
+                let z: f64 = e.iter().sum();
+                e.iter().map(|v| v / z).collect()
+            })
+            .collect()
+    }
+}
+
+/// Prior of z_d and the skill VAE's likelihood std (Table I).
+#[derive(Clone, Copy, Debug)]
+pub struct Priors {
+    pub mu_d: f64,
+    pub sigma_d: f64,
+    pub vae_sigma: f64,
+}
+
+fn argmax_rows(v: &[f32], s: usize) -> Vec<usize> {
+    v.chunks(s)
+        .map(|row| {
+            row.iter()
+                .enumerate()
+                .fold(0, |best, (j, &x)| if x > row[best] { j } else { best })
+        })
+        .collect()
+}

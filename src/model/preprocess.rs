@@ -1,0 +1,121 @@
+//! Model inputs: standardised trajectories and the RNN's preprocessing p(tau).
+//!
+//! Sec. II-A: "p outputting the mean velocity of tau over all dimensions for
+//! each timestep ... performed slightly better and was used in all
+//! evaluations". We take the mean absolute velocity (finite difference, step 0
+//! copies step 1), standardised with one scalar mean and std over the training
+//! set (design note, item 5).
+
+use serde::{Deserialize, Serialize};
+
+use crate::data::{Standardizer, Trajectory};
+
+/// Trajectories ready for the model: `x` (N × T·D) standardised per dimension,
+/// `p` (N × T) the preprocessed RNN input.
+#[derive(Clone, Debug)]
+pub struct Inputs {
+    pub n: usize,
+    pub steps: usize,
+    pub dim: usize,
+    pub x: Vec<f32>,
+    pub p: Vec<f32>,
+}
+
+/// Scalar standardisation of p(tau), fitted on the training set.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VelocityScale {
+    pub mean: f64,
+    pub std: f64,
+}
+
+/// Mean over dimensions of |tau_t − tau_{t−1}|, for one T × D trajectory.
+pub fn mean_abs_velocity(x: &[f32], steps: usize, dim: usize) -> Vec<f32> {
+    let mut v = vec![0f32; steps];
+    for t in 1..steps {
+        let s: f32 = (0..dim)
+            .map(|d| (x[t * dim + d] - x[(t - 1) * dim + d]).abs())
+            .sum();
+        v[t] = s / dim as f32;
+    }
+    if steps > 1 {
+        v[0] = v[1];
+    }
+    v
+}
+
+impl VelocityScale {
+    pub fn fit(inputs_x: &[f32], n: usize, steps: usize, dim: usize) -> Self {
+        let (mut s, mut s2) = (0f64, 0f64);
+        for i in 0..n {
+            for v in mean_abs_velocity(
+                &inputs_x[i * steps * dim..(i + 1) * steps * dim],
+                steps,
+                dim,
+            ) {
+                s += v as f64;
+                s2 += (v as f64) * (v as f64);
+            }
+        }
+        let count = (n * steps).max(1) as f64;
+        let mean = s / count;
+        let std = (s2 / count - mean * mean).max(0.0).sqrt().max(1e-8);
+        Self { mean, std }
+    }
+}
+
+impl Inputs {
+    /// Standardises `trajs` and computes p(tau) with the given scales.
+    pub fn new(
+        trajs: &[Trajectory],
+        steps: usize,
+        dim: usize,
+        stdz: &Standardizer,
+        vel: Option<VelocityScale>,
+    ) -> (Self, VelocityScale) {
+        let mut x = Vec::with_capacity(trajs.len() * steps * dim);
+        for t in trajs {
+            x.extend(stdz.apply(&t.values));
+        }
+        let n = trajs.len();
+        let vel = vel.unwrap_or_else(|| VelocityScale::fit(&x, n, steps, dim));
+        let mut p = Vec::with_capacity(n * steps);
+        for i in 0..n {
+            let v = mean_abs_velocity(&x[i * steps * dim..(i + 1) * steps * dim], steps, dim);
+            p.extend(v.iter().map(|&v| ((v as f64 - vel.mean) / vel.std) as f32));
+        }
+        (
+            Self {
+                n,
+                steps,
+                dim,
+                x,
+                p,
+            },
+            vel,
+        )
+    }
+
+    /// The rows `idx`, as (x, p) slices copied into contiguous buffers.
+    pub fn gather(&self, idx: &[usize]) -> (Vec<f32>, Vec<f32>) {
+        let (rx, rp) = (self.steps * self.dim, self.steps);
+        let mut x = Vec::with_capacity(idx.len() * rx);
+        let mut p = Vec::with_capacity(idx.len() * rp);
+        for &i in idx {
+            x.extend_from_slice(&self.x[i * rx..(i + 1) * rx]);
+            p.extend_from_slice(&self.p[i * rp..(i + 1) * rp]);
+        }
+        (x, p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn velocity_of_a_ramp_is_constant() {
+        let x: Vec<f32> = (0..10).flat_map(|t| [t as f32, -2.0 * t as f32]).collect();
+        let v = mean_abs_velocity(&x, 10, 2);
+        assert!(v.iter().all(|&s| (s - 1.5).abs() < 1e-6), "{v:?}");
+    }
+}

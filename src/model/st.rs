@@ -1,0 +1,488 @@
+//! The 1-D spatial transformers of Fig. 2b (after Jaderberg et al. 2015).
+//!
+//! *Extract* samples `L` points evenly on the window `[a, b]` of a `T`-step
+//! trajectory by linear interpolation. *Insert* places an `L`-point
+//! sub-trajectory back on `[a, b)` of a `T`-step canvas. `a` and `b` are
+//! fractions of the trajectory (`a = c_{n-1}`, `b = min(c_{n-1} + z_d, 1)`);
+//! both transformers are differentiable in the signal and in `a`, `b`.
+//!
+//! Kernels are generic over the float type so the gradient checks run in f64;
+//! the model uses them in f32 through [`insert`], a dfdx op with a hand-written
+//! backward. Layouts are row-major: a trajectory is `[t * dim + d]`.
+//!
+//! Insert window (docs/model.md, "soft-edged insert window"): the weight of
+//! step `t` is `lo(t) * up(t)` with `lo = clamp(t - A + 1/2, 0, 1)` and
+//! `up = clamp(B - t + 1/2, 0, 1)` in step units `A = a (T-1)`, `B = b (T-1)`.
+//! Abutting windows therefore sum to exactly 1 and their edges carry gradient.
+//! The first iteration's lower edge and a window clipped at 1 are pushed out
+//! of the canvas (`lo = 1`, resp. `up = 1`) so steps 0 and T−1 are covered.
+
+use dfdx::prelude::*;
+use dfdx::tensor::Tape as _;
+use num_traits::Float;
+
+/// Smallest window width in steps; keeps `u = (t - A) / (B - A)` finite.
+const MIN_WIDTH: f64 = 1e-3;
+
+/// Sizes shared by both transformers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dims {
+    /// T: steps of the full trajectory.
+    pub steps: usize,
+    /// L: steps of a sub-trajectory.
+    pub sub: usize,
+    /// D: dimensions.
+    pub dim: usize,
+}
+
+/// Linear-interpolation lookup: index of the left neighbour and weight of the
+/// right one, for a position clamped to `[0, n - 1]`. `inside` is false where
+/// the clamp is active (zero derivative with respect to the position).
+fn lerp_at<F: Float>(pos: F, n: usize) -> (usize, F, bool) {
+    let hi = F::from(n - 1).unwrap();
+    if pos <= F::zero() {
+        return (0, F::zero(), false);
+    }
+    if pos >= hi {
+        return (n.saturating_sub(2), F::one(), false);
+    }
+    let j = pos.floor().to_usize().unwrap().min(n - 2);
+    (j, pos - F::from(j).unwrap(), true)
+}
+
+/// Extract: `out[j, d] = tau(A + j (B - A) / (L - 1))`, positions in steps.
+pub fn extract_forward<F: Float>(tau: &[F], a: F, b: F, dims: Dims, out: &mut [F]) {
+    let Dims { steps, sub, dim } = dims;
+    let (pa, pb) = to_steps(a, b, steps);
+    for j in 0..sub {
+        let s = pa + (pb - pa) * F::from(j).unwrap() / F::from(sub - 1).unwrap();
+        let (i, f, _) = lerp_at(s, steps);
+        for d in 0..dim {
+            out[j * dim + d] = tau[i * dim + d] * (F::one() - f) + tau[(i + 1) * dim + d] * f;
+        }
+    }
+}
+
+/// Backward of [`extract_forward`]: accumulates into `g_tau` and returns (dL/da, dL/db).
+pub fn extract_backward<F: Float>(
+    tau: &[F],
+    a: F,
+    b: F,
+    dims: Dims,
+    g_out: &[F],
+    g_tau: &mut [F],
+) -> (F, F) {
+    let Dims { steps, sub, dim } = dims;
+    let (pa, pb) = to_steps(a, b, steps);
+    let scale = F::from(steps - 1).unwrap();
+    let (mut ga, mut gb) = (F::zero(), F::zero());
+    for j in 0..sub {
+        let r = F::from(j).unwrap() / F::from(sub - 1).unwrap();
+        let s = pa + (pb - pa) * r;
+        let (i, f, inside) = lerp_at(s, steps);
+        let mut g_pos = F::zero();
+        for d in 0..dim {
+            let g = g_out[j * dim + d];
+            g_tau[i * dim + d] = g_tau[i * dim + d] + g * (F::one() - f);
+            g_tau[(i + 1) * dim + d] = g_tau[(i + 1) * dim + d] + g * f;
+            g_pos = g_pos + g * (tau[(i + 1) * dim + d] - tau[i * dim + d]);
+        }
+        if inside {
+            ga = ga + g_pos * (F::one() - r) * scale;
+            gb = gb + g_pos * r * scale;
+        }
+    }
+    (ga, gb)
+}
+
+fn to_steps<F: Float>(a: F, b: F, steps: usize) -> (F, F) {
+    let scale = F::from(steps - 1).unwrap();
+    (a * scale, b * scale)
+}
+
+/// How a window's edges behave (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Edges {
+    /// First iteration: no lower ramp, the window starts before step 0.
+    pub open_start: bool,
+    /// Window clipped at 1: no upper ramp, the window ends after step T−1.
+    pub open_end: bool,
+}
+
+/// Per-step window quantities of the insert transformer.
+struct Win<F> {
+    w: F,
+    dw_da: F,
+    dw_db: F,
+    u: F,
+    du_da: F,
+    du_db: F,
+}
+
+fn window<F: Float>(t: usize, pa: F, pb: F, edges: Edges, sub: usize) -> Win<F> {
+    let (one, zero, half) = (F::one(), F::zero(), F::from(0.5).unwrap());
+    let tf = F::from(t).unwrap();
+    let ramp = |x: F| -> (F, F) {
+        if x <= zero {
+            (zero, zero)
+        } else if x >= one {
+            (one, zero)
+        } else {
+            (x, one)
+        }
+    };
+    let (lo, dlo) = if edges.open_start {
+        (one, zero)
+    } else {
+        ramp(tf - pa + half)
+    };
+    let (up, dup) = if edges.open_end {
+        (one, zero)
+    } else {
+        ramp(pb - tf + half)
+    };
+    let width = (pb - pa).max(F::from(MIN_WIDTH).unwrap());
+    let l1 = F::from(sub - 1).unwrap();
+    let u = (tf - pa) / width * l1;
+    // du/dA = -(L-1)(B - t)/W^2, du/dB = -(L-1)(t - A)/W^2 (zero when the width is floored).
+    let floored = pb - pa < F::from(MIN_WIDTH).unwrap();
+    let (du_da, du_db) = if floored {
+        (-l1 / width, zero)
+    } else {
+        (
+            -(l1 * (pb - tf)) / (width * width),
+            -(l1 * (tf - pa)) / (width * width),
+        )
+    };
+    Win {
+        w: lo * up,
+        dw_da: -dlo * up,
+        dw_db: lo * dup,
+        u,
+        du_da,
+        du_db,
+    }
+}
+
+/// Insert: `out[t, d] += w(t) * x_hat(u(t))` for the window `[a, b)`; returns nothing,
+/// accumulating into `canvas` (T × D) so iterations sum.
+pub fn insert_forward<F: Float>(
+    x_hat: &[F],
+    a: F,
+    b: F,
+    edges: Edges,
+    dims: Dims,
+    canvas: &mut [F],
+) {
+    let Dims { steps, sub, dim } = dims;
+    let (pa, pb) = to_steps(a, b, steps);
+    for t in 0..steps {
+        let win = window(t, pa, pb, edges, sub);
+        if win.w == F::zero() {
+            continue;
+        }
+        let (j, f, _) = lerp_at(win.u, sub);
+        for d in 0..dim {
+            let v = x_hat[j * dim + d] * (F::one() - f) + x_hat[(j + 1) * dim + d] * f;
+            canvas[t * dim + d] = canvas[t * dim + d] + win.w * v;
+        }
+    }
+}
+
+/// Backward of [`insert_forward`]: accumulates into `g_x_hat`, returns (dL/da, dL/db).
+pub fn insert_backward<F: Float>(
+    x_hat: &[F],
+    a: F,
+    b: F,
+    edges: Edges,
+    dims: Dims,
+    g_canvas: &[F],
+    g_x_hat: &mut [F],
+) -> (F, F) {
+    let Dims { steps, sub, dim } = dims;
+    let (pa, pb) = to_steps(a, b, steps);
+    let scale = F::from(steps - 1).unwrap();
+    let (mut ga, mut gb) = (F::zero(), F::zero());
+    for t in 0..steps {
+        let win = window(t, pa, pb, edges, sub);
+        if win.w == F::zero() && win.dw_da == F::zero() && win.dw_db == F::zero() {
+            continue;
+        }
+        let (j, f, inside) = lerp_at(win.u, sub);
+        let (mut g_w, mut g_u) = (F::zero(), F::zero());
+        for d in 0..dim {
+            let g = g_canvas[t * dim + d];
+            let (x0, x1) = (x_hat[j * dim + d], x_hat[(j + 1) * dim + d]);
+            g_x_hat[j * dim + d] = g_x_hat[j * dim + d] + g * win.w * (F::one() - f);
+            g_x_hat[(j + 1) * dim + d] = g_x_hat[(j + 1) * dim + d] + g * win.w * f;
+            g_w = g_w + g * (x0 * (F::one() - f) + x1 * f);
+            g_u = g_u + g * win.w * (x1 - x0);
+        }
+        if !inside {
+            g_u = F::zero();
+        }
+        ga = ga + (g_w * win.dw_da + g_u * win.du_da) * scale;
+        gb = gb + (g_w * win.dw_db + g_u * win.du_db) * scale;
+    }
+    (ga, gb)
+}
+
+type T2<T> = Tensor<(usize, usize), f32, Cpu, T>;
+
+/// The insert transformer as a dfdx op over a batch of rows.
+///
+/// `x_hat`: (M, L·D) decoded sub-trajectories; `a`, `b`: (M, 1) window
+/// bounds; `scale`: a constant per-row factor (the t_eps mask); returns the
+/// (M, T·D) canvas contribution. Gradients flow to `x_hat`, `a` and `b`.
+pub fn insert<T: Tape<f32, Cpu>>(
+    x_hat: T2<T>,
+    a: T2<T>,
+    b: T2<T>,
+    edges: &[Edges],
+    scale: &[f32],
+    dims: Dims,
+) -> T2<T> {
+    let m = x_hat.shape().0;
+    let (x_hat, tx) = x_hat.split_tape();
+    let (a, ta) = a.split_tape();
+    let (b, tb) = b.split_tape();
+    let mut tape = tx.merge(ta).merge(tb);
+    let (xv, av, bv) = (x_hat.as_vec(), a.as_vec(), b.as_vec());
+    let (row_in, row_out) = (dims.sub * dims.dim, dims.steps * dims.dim);
+    let mut out = vec![0f32; m * row_out];
+    for r in 0..m {
+        if scale[r] != 0.0 {
+            let canvas = &mut out[r * row_out..(r + 1) * row_out];
+            insert_forward(
+                &xv[r * row_in..(r + 1) * row_in],
+                av[r],
+                bv[r],
+                edges[r],
+                dims,
+                canvas,
+            );
+            canvas.iter_mut().for_each(|v| *v *= scale[r]);
+        }
+    }
+    let dev = x_hat.device().clone();
+    let out = dev.tensor_from_vec(out, (m, row_out));
+    let (gx, ga, gb, go) = (x_hat.ghost(), a.ghost(), b.ghost(), out.ghost());
+    let (edges, scale) = (edges.to_vec(), scale.to_vec());
+    tape.add_backward_op(move |grads| {
+        let g_out = grads.get_or_alloc_mut(&go)?.to_vec();
+        let mut g_x = vec![0f32; m * row_in];
+        let (mut g_a, mut g_b) = (vec![0f32; m], vec![0f32; m]);
+        for r in 0..m {
+            if scale[r] == 0.0 {
+                continue;
+            }
+            let g_row: Vec<f32> = g_out[r * row_out..(r + 1) * row_out]
+                .iter()
+                .map(|g| g * scale[r])
+                .collect();
+            let x_row = &xv[r * row_in..(r + 1) * row_in];
+            let (da, db) = insert_backward(
+                x_row,
+                av[r],
+                bv[r],
+                edges[r],
+                dims,
+                &g_row,
+                &mut g_x[r * row_in..(r + 1) * row_in],
+            );
+            g_a[r] = da;
+            g_b[r] = db;
+        }
+        accumulate(grads.get_or_alloc_mut(&gx)?, &g_x);
+        accumulate(grads.get_or_alloc_mut(&ga)?, &g_a);
+        accumulate(grads.get_or_alloc_mut(&gb)?, &g_b);
+        Ok(())
+    });
+    out.put_tape(tape)
+}
+
+fn accumulate(dst: &mut [f32], src: &[f32]) {
+    dst.iter_mut().zip(src).for_each(|(d, s)| *d += s);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    const DIMS: Dims = Dims {
+        steps: 23,
+        sub: 7,
+        dim: 2,
+    };
+
+    fn random(n: usize, seed: u64) -> Vec<f64> {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        (0..n).map(|_| rng.gen_range(-1.0..1.0)).collect()
+    }
+
+    /// Central differences of a scalar function.
+    fn fd(f: &dyn Fn(f64) -> f64, x: f64) -> f64 {
+        let h = 1e-6;
+        (f(x + h) - f(x - h)) / (2.0 * h)
+    }
+
+    fn assert_close(analytic: f64, numeric: f64, what: &str) {
+        let tol = 1e-5 * (1.0 + numeric.abs());
+        assert!(
+            (analytic - numeric).abs() < tol,
+            "{what}: analytic {analytic} vs numeric {numeric}"
+        );
+    }
+
+    // Window bounds chosen away from the kinks of clamp and floor, where the
+    // derivative is undefined and finite differences straddle two pieces.
+    const WINDOWS: [(f64, f64); 3] = [(0.1313, 0.6171), (0.3131, 0.9411), (0.0123, 0.4473)];
+
+    #[test]
+    fn extract_gradients_match_finite_differences() {
+        let tau = random(DIMS.steps * DIMS.dim, 1);
+        let g_out = random(DIMS.sub * DIMS.dim, 2);
+        let loss = |tau: &[f64], a: f64, b: f64| {
+            let mut out = vec![0.0; DIMS.sub * DIMS.dim];
+            extract_forward(tau, a, b, DIMS, &mut out);
+            out.iter().zip(&g_out).map(|(o, g)| o * g).sum::<f64>()
+        };
+        for &(a, b) in &WINDOWS {
+            let mut g_tau = vec![0.0; tau.len()];
+            let (ga, gb) = extract_backward(&tau, a, b, DIMS, &g_out, &mut g_tau);
+            assert_close(ga, fd(&|x| loss(&tau, x, b), a), "extract d/da");
+            assert_close(gb, fd(&|x| loss(&tau, a, x), b), "extract d/db");
+            for i in 0..tau.len() {
+                let f = |x: f64| {
+                    let mut t = tau.clone();
+                    t[i] = x;
+                    loss(&t, a, b)
+                };
+                assert_close(g_tau[i], fd(&f, tau[i]), "extract d/dtau");
+            }
+        }
+    }
+
+    #[test]
+    fn insert_gradients_match_finite_differences() {
+        let x_hat = random(DIMS.sub * DIMS.dim, 3);
+        let g_out = random(DIMS.steps * DIMS.dim, 4);
+        for open_start in [false, true] {
+            for open_end in [false, true] {
+                let edges = Edges {
+                    open_start,
+                    open_end,
+                };
+                let loss = |x: &[f64], a: f64, b: f64| {
+                    let mut c = vec![0.0; DIMS.steps * DIMS.dim];
+                    insert_forward(x, a, b, edges, DIMS, &mut c);
+                    c.iter().zip(&g_out).map(|(o, g)| o * g).sum::<f64>()
+                };
+                for &(a, b) in &WINDOWS {
+                    let mut g_x = vec![0.0; x_hat.len()];
+                    let (ga, gb) = insert_backward(&x_hat, a, b, edges, DIMS, &g_out, &mut g_x);
+                    assert_close(ga, fd(&|v| loss(&x_hat, v, b), a), "insert d/da");
+                    assert_close(gb, fd(&|v| loss(&x_hat, a, v), b), "insert d/db");
+                    for i in 0..x_hat.len() {
+                        let f = |v: f64| {
+                            let mut x = x_hat.clone();
+                            x[i] = v;
+                            loss(&x, a, b)
+                        };
+                        assert_close(g_x[i], fd(&f, x_hat[i]), "insert d/dx_hat");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn abutting_windows_partition_the_canvas() {
+        let dims = Dims {
+            steps: 200,
+            sub: 50,
+            dim: 1,
+        };
+        let ones = vec![1.0f64; 50];
+        let mut canvas = vec![0.0; 200];
+        let cuts = [0.0, 0.3137, 0.702, 1.0];
+        for n in 0..3 {
+            let edges = Edges {
+                open_start: n == 0,
+                open_end: n == 2,
+            };
+            insert_forward(&ones, cuts[n], cuts[n + 1], edges, dims, &mut canvas);
+        }
+        for (t, v) in canvas.iter().enumerate() {
+            assert!((v - 1.0).abs() < 1e-12, "step {t} covered {v} times");
+        }
+    }
+
+    #[test]
+    fn extract_then_insert_reproduces_a_linear_ramp() {
+        let dims = Dims {
+            steps: 200,
+            sub: 50,
+            dim: 1,
+        };
+        let tau: Vec<f64> = (0..200).map(|t| t as f64 / 199.0).collect();
+        let mut sub = vec![0.0; 50];
+        extract_forward(&tau, 0.25, 0.75, dims, &mut sub);
+        assert!((sub[0] - 0.25).abs() < 1e-12 && (sub[49] - 0.75).abs() < 1e-12);
+        let mut canvas = vec![0.0; 200];
+        insert_forward(
+            &sub,
+            0.25,
+            0.75,
+            Edges {
+                open_start: true,
+                open_end: true,
+            },
+            dims,
+            &mut canvas,
+        );
+        for t in 60..140 {
+            assert!((canvas[t] - tau[t]).abs() < 1e-9, "step {t}");
+        }
+    }
+
+    #[test]
+    fn dfdx_insert_op_matches_the_kernel_gradients() {
+        let dev = Cpu::default();
+        let dims = Dims {
+            steps: 23,
+            sub: 7,
+            dim: 2,
+        };
+        let xs: Vec<f32> = random(2 * 14, 5).iter().map(|&v| v as f32).collect();
+        let x = dev.tensor_from_vec(xs.clone(), (2, 14)).leaky_traced();
+        let a = dev.tensor_from_vec(vec![0.1313f32, 0.3131], (2, 1));
+        let b = dev.tensor_from_vec(vec![0.6171f32, 0.9411], (2, 1));
+        let edges = [
+            Edges {
+                open_start: true,
+                open_end: false,
+            },
+            Edges {
+                open_start: false,
+                open_end: false,
+            },
+        ];
+        let out = insert(
+            x.retaped(),
+            a.retaped(),
+            b.retaped(),
+            &edges,
+            &[1.0, 0.5],
+            dims,
+        );
+        let grads = out.sum().backward();
+        let ga = grads.get(&a).as_vec();
+        let mut g_x = vec![0f32; 14];
+        let ones = vec![0.5f32; 46];
+        let (da, _) = insert_backward(&xs[14..], 0.3131, 0.9411, edges[1], dims, &ones, &mut g_x);
+        assert!((ga[1] - da).abs() < 1e-4, "{} vs {}", ga[1], da);
+        assert_eq!(grads.get(&x).as_vec()[14..], g_x[..]);
+    }
+}

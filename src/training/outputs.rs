@@ -1,0 +1,245 @@
+//! The files a run leaves in its output folder; the harness, tables and
+//! figures read exactly these.
+//!
+//! - `curve.csv`: one row per evaluation ([`CurveRow`]);
+//! - `summary.json`: resolved config, provenance, and the `final` and `best`
+//!   (highest test LL) evaluations ([`Summary`]);
+//! - `params.safetensors`: the learned parameters;
+//! - `segments.csv`: 8 fixed test trajectories with segmentation, skills and reconstruction;
+//! - `library.csv`: each skill decoded from its one-hot, in data units;
+//! - `conditioning.csv`: the conditioning layer's matrix beside the empirical
+//!   transition frequencies of the test segmentations.
+//!
+//! Every file is written to a temporary name and renamed, so none is ever half-written.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use serde::{Deserialize, Serialize};
+
+use super::{best_and_final, Setup, State};
+use crate::config::RunConfig;
+use crate::evaluation::{step_labels, true_step_labels, Evaluation};
+
+/// Trajectories shown in `segments.csv`: evenly spaced over the test set, which is
+/// ordered by skill count, so every count appears.
+pub const SHOWN_TRAJECTORIES: usize = 8;
+
+/// One evaluation during training.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CurveRow {
+    pub iteration: u64,
+    /// Mean over the iterations since the last row of the IWAE estimate of
+    /// log p(tau | z) on training batches (continuous z_s), with constants.
+    pub train_ll: f64,
+    /// Test log-likelihood of the test model (hard z_s, z_d at its mean).
+    pub test_ll: f64,
+    pub kl_d: f64,
+    pub kl_s: f64,
+    pub temperature: f64,
+    pub missed_skills: Option<usize>,
+    pub boundary_f1: Option<f64>,
+    pub segment_accuracy: Option<f64>,
+    pub label_accuracy: Option<f64>,
+    pub conditioning_error: Option<f64>,
+}
+
+/// The metrics reported for one point of the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    pub iteration: u64,
+    pub test_ll: f64,
+    pub train_ll: f64,
+    pub missed_skills: Option<usize>,
+    pub boundary_f1: Option<f64>,
+    pub segment_accuracy: Option<f64>,
+    pub label_accuracy: Option<f64>,
+    pub conditioning_error: Option<f64>,
+}
+
+impl From<&CurveRow> for Point {
+    fn from(r: &CurveRow) -> Self {
+        Self {
+            iteration: r.iteration,
+            test_ll: r.test_ll,
+            train_ll: r.train_ll,
+            missed_skills: r.missed_skills,
+            boundary_f1: r.boundary_f1,
+            segment_accuracy: r.segment_accuracy,
+            label_accuracy: r.label_accuracy,
+            conditioning_error: r.conditioning_error,
+        }
+    }
+}
+
+/// `summary.json`. Deterministic: no timestamps (wall time lives in the harness's job.yaml).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    pub config: RunConfig,
+    pub provenance: Provenance,
+    #[serde(rename = "final")]
+    pub last: Point,
+    pub best: Point,
+}
+
+/// Where a result came from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Provenance {
+    pub crate_version: String,
+    pub git_commit: String,
+    pub rustc: String,
+    pub cpu: String,
+}
+
+impl Provenance {
+    pub fn collect() -> Self {
+        Self {
+            crate_version: env!("CARGO_PKG_VERSION").into(),
+            git_commit: option_env!("SKID_GIT_COMMIT").unwrap_or("unknown").into(),
+            rustc: option_env!("SKID_RUSTC_VERSION")
+                .unwrap_or("unknown")
+                .into(),
+            cpu: cpu_model(),
+        }
+    }
+}
+
+fn cpu_model() -> String {
+    let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    info.lines()
+        .find(|l| l.starts_with("model name"))
+        .and_then(|l| l.split(':').nth(1))
+        .map_or_else(
+            || std::env::consts::ARCH.to_string(),
+            |s| s.trim().to_string(),
+        )
+}
+
+/// Writes `bytes` to `path` through a temporary file and a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let tmp = path.with_extension(format!(
+        "{}.tmp",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    ));
+    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path)
+        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
+}
+
+pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) -> Result<()> {
+    let (best, last) = best_and_final(&state.curve).context("the run has no evaluation")?;
+    let summary = Summary {
+        config: setup.cfg.clone(),
+        provenance: Provenance::collect(),
+        last: last.into(),
+        best: best.into(),
+    };
+    write_atomic(&dir.join("curve.csv"), curve_csv(&state.curve).as_bytes())?;
+    write_atomic(
+        &dir.join("params.safetensors"),
+        &state.params.to_safetensors(),
+    )?;
+    write_atomic(
+        &dir.join("segments.csv"),
+        segments_csv(setup, eval).as_bytes(),
+    )?;
+    write_atomic(
+        &dir.join("library.csv"),
+        library_csv(setup, eval).as_bytes(),
+    )?;
+    write_atomic(
+        &dir.join("conditioning.csv"),
+        conditioning_csv(eval).as_bytes(),
+    )?;
+    // summary.json last: its presence marks a complete run.
+    write_atomic(
+        &dir.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )
+}
+
+fn opt<T: std::fmt::Display>(v: &Option<T>) -> String {
+    v.as_ref().map_or(String::new(), |v| v.to_string())
+}
+
+pub fn curve_csv(curve: &[CurveRow]) -> String {
+    let mut s = String::from("iteration,train_ll,test_ll,kl_d,kl_s,temperature,missed_skills,boundary_f1,segment_accuracy,label_accuracy,conditioning_error\n");
+    for r in curve {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            r.iteration,
+            r.train_ll,
+            r.test_ll,
+            r.kl_d,
+            r.kl_s,
+            r.temperature,
+            opt(&r.missed_skills),
+            opt(&r.boundary_f1),
+            opt(&r.segment_accuracy),
+            opt(&r.label_accuracy),
+            opt(&r.conditioning_error)
+        );
+    }
+    s
+}
+
+/// Long format: one row per (trajectory, step, dimension), data units.
+fn segments_csv(setup: &Setup, eval: &Evaluation) -> String {
+    let (steps, dim) = (setup.data.steps, setup.data.dim);
+    let mut s = String::from(
+        "trajectory,test_index,step,dim,value,reconstruction,segment,skill,true_skill\n",
+    );
+    let n = eval.segmentations.len();
+    for i in 0..SHOWN_TRAJECTORIES.min(n) {
+        let idx = i * n / SHOWN_TRAJECTORIES.min(n);
+        let seg = &eval.segmentations[idx];
+        let raw = &setup.data.test[idx];
+        let recon = setup.stdz.invert(&seg.canvas);
+        let labels = step_labels(seg, steps);
+        let truth = raw.truth.as_ref().map(|g| true_step_labels(g, steps));
+        let scale = (steps - 1) as f32;
+        for t in 0..steps {
+            let segment = seg
+                .segments
+                .iter()
+                .position(|g| (t as f32) < g.1 * scale)
+                .unwrap_or(seg.segments.len().saturating_sub(1));
+            let true_skill = truth.as_ref().map(|l| l[t].to_string()).unwrap_or_default();
+            for d in 0..dim {
+                let _ = writeln!(
+                    s,
+                    "{i},{idx},{t},{d},{},{},{segment},{},{true_skill}",
+                    raw.values[t * dim + d],
+                    recon[t * dim + d],
+                    labels[t]
+                );
+            }
+        }
+    }
+    s
+}
+
+fn library_csv(setup: &Setup, eval: &Evaluation) -> String {
+    let dim = setup.data.dim;
+    let mut s = String::from("skill,step,dim,value\n");
+    for (k, skill) in eval.library.iter().enumerate() {
+        for (j, point) in skill.chunks(dim).enumerate() {
+            for (d, v) in point.iter().enumerate() {
+                let _ = writeln!(s, "{k},{j},{d},{v}");
+            }
+        }
+    }
+    s
+}
+
+fn conditioning_csv(eval: &Evaluation) -> String {
+    let mut s = String::from("previous,next,layer,empirical\n");
+    for (i, row) in eval.conditioning.iter().enumerate() {
+        for (j, p) in row.iter().enumerate() {
+            let _ = writeln!(s, "{i},{j},{p},{}", eval.empirical_transitions[i][j]);
+        }
+    }
+    s
+}

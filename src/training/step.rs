@@ -1,0 +1,99 @@
+//! One optimisation step of Eq. (elbo_capacities) with IWAE.
+
+use anyhow::{bail, Result};
+use dfdx::prelude::*;
+
+use super::{Setup, State};
+use crate::model::{ParamStore, Sampling};
+use crate::objective::{batch_prior_kl, capacity, gaussian_log_lik, iwae};
+
+/// Values of the objective's terms in one step (for the curve and the NaN guard).
+pub struct Terms {
+    /// IWAE estimate of log p(tau | z) per trajectory, with Gaussian constants.
+    pub train_ll: f64,
+    pub kl_d: f64,
+    pub kl_s: f64,
+    pub temperature: f64,
+}
+
+pub fn train_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu) -> Result<Terms> {
+    let t = &setup.cfg.train;
+    let it = state.iteration;
+    let temperature = t.temperature.cosine(it);
+    let (c_d, c_s) = (t.c_d.linear(it), t.c_s.linear(it));
+    let (x, p) = setup.train.gather(idx);
+    let (b, k) = (idx.len(), t.k_samples);
+    let model = &setup.model;
+    let w = model.tensors(dev);
+    let sampling = Sampling::Train {
+        k,
+        temperature: temperature as f32,
+        rng: &mut state.rng,
+    };
+    let pass = model.forward(&w, &x, &p, b, sampling, setup.priors());
+
+    // log p(tau | z) on the canvas against each row's own trajectory.
+    let row = model.steps * model.dim;
+    let mut target = Vec::with_capacity(b * k * row);
+    for traj in x.chunks(row) {
+        (0..k).for_each(|_| target.extend_from_slice(traj));
+    }
+    let target = dev.tensor_from_vec(target, (b * k, row));
+    let rec_canvas = gaussian_log_lik(pass.canvas, &target, t.p_sigma);
+    let train_ll = iwae_value(&rec_canvas.as_vec(), b, k)
+        - row as f64 * (t.p_sigma.ln() + 0.5 * (2.0 * std::f64::consts::PI).ln());
+
+    let rec = iwae(rec_canvas + pass.rec_vae, b, k);
+    let kl_d = pass.kl_d.mean();
+    let kl_s = batch_prior_kl(pass.q_sum, pass.active_count);
+    let (kl_d_v, kl_s_v, rec_v) = (
+        kl_d.as_vec()[0] as f64,
+        kl_s.as_vec()[0] as f64,
+        rec.as_vec()[0] as f64,
+    );
+    for (name, v) in [
+        ("reconstruction (IWAE)", rec_v),
+        ("KL_d", kl_d_v),
+        ("KL_s", kl_s_v),
+    ] {
+        if !v.is_finite() {
+            bail!("the {name} term became {v}; lower train.lr or check the data for NaN/inf");
+        }
+    }
+    let loss = rec.negate()
+        + capacity(kl_d, c_d, t.gamma_d)
+        + capacity(kl_s, c_s, t.gamma_s)
+        + pass.anchor;
+    let mut grads = loss.backward();
+    let mut g: Vec<Vec<f32>> = w
+        .iter()
+        .map(|p| grads.get_or_alloc_mut(p).map(|v| v.to_vec()))
+        .collect::<Result<_, _>>()?;
+    let norm = ParamStore::global_norm(&g);
+    if !norm.is_finite() {
+        bail!("the gradient norm became {norm}; lower train.lr or enable train.grad_clip");
+    }
+    if t.grad_clip > 0.0 && norm > t.grad_clip {
+        let scale = (t.grad_clip / norm) as f32;
+        g.iter_mut().flatten().for_each(|v| *v *= scale);
+    }
+    state.optimiser.update(&mut setup.model.store, &g);
+    Ok(Terms {
+        train_ll,
+        kl_d: kl_d_v,
+        kl_s: kl_s_v,
+        temperature,
+    })
+}
+
+/// Mean over trajectories of log (1/K) Σ_k exp(v_bk), computed stably in f64.
+fn iwae_value(v: &[f32], b: usize, k: usize) -> f64 {
+    let mut total = 0.0;
+    for i in 0..b {
+        let row = &v[i * k..(i + 1) * k];
+        let mx = row.iter().cloned().fold(f32::MIN, f32::max) as f64;
+        let s: f64 = row.iter().map(|&x| (x as f64 - mx).exp()).sum();
+        total += mx + (s / k as f64).ln();
+    }
+    total / b as f64
+}
