@@ -331,9 +331,10 @@ mod tests {
 
     #[test]
     fn presets_follow_table_one() {
-        let c = RunConfig::preset("teaching-2d-standin").unwrap();
-        assert_eq!((c.model.hidden, c.model.n_max, c.model.skills), (32, 5, 12));
-        assert_eq!(c.train.temperature, Schedule::new(2.0, 0.5, 30_000));
+        let c = RunConfig::preset("synthetic-3d").unwrap();
+        assert_eq!((c.model.hidden, c.model.n_max, c.model.skills), (64, 3, 12));
+        assert_eq!((c.train.weight_decay, c.train.gamma_d), (5e-1, 3.0));
+        assert_eq!(c.train.c_d, Schedule::new(0.0, 2.0, 30_000));
         let c = RunConfig::preset("synthetic-1d").unwrap();
         assert_eq!(
             (c.model.n_max, c.model.skills, c.train.gamma_d),

@@ -3,11 +3,14 @@
 //! One concept per module: `data` (data sets and ground truth), `model` (Sec. II-A,
 //! Fig. 2b), `objective` (Eq. elbo_capacities), `training` (the loop), `evaluation`
 //! (metrics), `config` (Table I), and `cli` (a thin layer over the rest).
+pub mod bench;
 pub mod cli;
 pub mod config;
 pub mod data;
 pub mod evaluation;
 pub mod harness;
+pub mod provenance;
+pub mod tables;
 pub mod model;
 pub mod objective;
 pub mod training;

@@ -102,7 +102,7 @@ mod tests {
     ) {
         let dev = Cpu::default();
         let t = dev.tensor_from_vec(x.to_vec(), shape);
-        let grads = f(t.leaky_traced()).backward();
+        let grads = f(t.retaped::<OwnedTape<F, Cpu>>()).backward();
         let analytic = grads.get(&t).as_vec();
         let value = |v: &[F]| f(dev.tensor_from_vec(v.to_vec(), shape).leaky_traced()).as_vec()[0];
         let h = 1e-6;
@@ -134,8 +134,8 @@ mod tests {
     #[test]
     fn gaussian_log_lik_value_is_half_squared_error() {
         let dev = Cpu::default();
-        let x = dev.tensor_from_vec(vec![1.0, 2.0], (1, 2));
-        let target = dev.tensor_from_vec(vec![0.0, 0.0], (1, 2));
+        let x = dev.tensor_from_vec(vec![1.0f64, 2.0], (1, 2));
+        let target = dev.tensor_from_vec(vec![0.0f64, 0.0], (1, 2));
         let v = gaussian_log_lik(x, &target, 0.5).as_vec();
         assert!((v[0] - (-0.5 * (4.0 + 16.0))).abs() < 1e-12);
     }
@@ -154,7 +154,7 @@ mod tests {
         };
         check(&f, &random(8, 3), (4, 2));
         let dev = Cpu::default();
-        let mu = dev.tensor_from_vec(vec![0.5], (1, 1));
+        let mu = dev.tensor_from_vec(vec![0.5f64], (1, 1));
         let ls = dev.tensor_from_vec(vec![1.3f64.ln()], (1, 1));
         assert!(
             kl_normal(mu, ls, 0.5, 1.3).as_vec()[0].abs() < 1e-12,
@@ -167,9 +167,9 @@ mod tests {
         let q: Vec<F> = random(5, 4).iter().map(|v| v + 1.5).collect();
         check(&|x| batch_prior_kl(x.reshape_like(&(5,)), 7.0), &q, (1, 5));
         let dev = Cpu::default();
-        let uniform = dev.tensor_from_vec(vec![2.0; 4], (4,));
+        let uniform = dev.tensor_from_vec(vec![2.0f64; 4], (4,));
         assert!(batch_prior_kl(uniform, 8.0).as_vec()[0].abs() < 1e-12);
-        let onehot = dev.tensor_from_vec(vec![3.0, 0.0, 0.0, 0.0], (4,));
+        let onehot = dev.tensor_from_vec(vec![3.0f64, 0.0, 0.0, 0.0], (4,));
         assert!((batch_prior_kl(onehot, 3.0).as_vec()[0] - 4f64.ln()).abs() < 1e-9);
     }
 
@@ -181,7 +181,7 @@ mod tests {
             (1, 6),
         );
         let dev = Cpu::default();
-        let lw = dev.tensor_from_vec(vec![1.0, 1.0, 3.0, 3.0], (4,));
+        let lw = dev.tensor_from_vec(vec![1.0f64, 1.0, 3.0, 3.0], (4,));
         assert!((iwae(lw, 2, 2).as_vec()[0] - 2.0).abs() < 1e-12);
     }
 

@@ -1,4 +1,6 @@
 //! Command-line interface: parses arguments and calls the library.
+pub mod harness;
+mod bench;
 mod train;
 
 use clap::Parser;
@@ -18,11 +20,17 @@ pub struct Cli {
 pub enum Command {
     /// Train one model and write curve.csv, summary.json, params, segments.csv, library.csv.
     Train(train::TrainArgs),
+    /// Time training iterations on one thread for each data-set config and print a table.
+    Bench(bench::BenchArgs),
+    #[command(flatten)]
+    Harness(harness::HarnessCommand),
 }
 
 pub fn run() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::Train(args) => train::run(args),
+        Command::Bench(args) => bench::run(args),
+        Command::Harness(cmd) => harness::run(cmd),
     }
 }

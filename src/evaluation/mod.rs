@@ -113,7 +113,7 @@ pub fn segment_all(model: &Skid, w: &[C2], inputs: &Inputs, priors: Priors) -> V
         let idx: Vec<usize> = (start..(start + CHUNK).min(inputs.n)).collect();
         let (x, p) = inputs.gather(&idx);
         let pass = model.forward::<Pcg64>(w, &x, &p, idx.len(), Sampling::Eval, priors);
-        let canvas = pass.canvas.as_vec();
+        let canvas = &pass.canvas;
         for r in 0..idx.len() {
             let segments = pass
                 .segments

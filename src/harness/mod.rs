@@ -3,10 +3,27 @@
 //! crash, and are hashed so that a stored result can be checked later.
 //!
 //! Stages, one module each: [`node`] and [`spec`] parse a spec, [`plan`]
-//! expands it into jobs, [`run`] executes them through an [`executor::Executor`].
+//! expands it into jobs, [`run`] executes them through an [`executor::Executor`]
+//! with [`lock`]s and [`atomic`] writes, [`record`] writes `job.yaml`,
+//! [`hashes`] keeps `SHA256SUMS`, and [`rerun`] reproduces stored jobs.
+//! `docs/harness.md` describes the spec format and the results layout.
+pub mod atomic;
+pub mod executor;
+pub mod hashes;
+pub mod lock;
 pub mod node;
 pub mod plan;
+pub mod progress;
+pub mod record;
+pub mod rerun;
+pub mod run;
 pub mod spec;
 
 pub use plan::{Job, Plan, PlanOptions, SeedRange, Shard};
+pub use run::{Layout, Report, Settings};
 pub use spec::{Spec, SpecError};
+
+/// Loads a spec and expands it into its checked plan; nothing is written.
+pub fn load_plan(path: &std::path::Path, opts: &PlanOptions) -> Result<Plan, SpecError> {
+    Plan::new(&Spec::load(path)?, opts)
+}

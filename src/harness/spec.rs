@@ -702,3 +702,6 @@ fn axis(k: &Key, v: &Node, old: &J, key: &str) -> Result<Axis, Problem> {
         value_locs: items.iter().map(|n| n.loc).collect(),
     })
 }
+
+#[cfg(test)]
+mod tests;

@@ -51,7 +51,7 @@ mod tests {
     fn elu_values_and_gradient() {
         let dev = Cpu::default();
         let x = dev.tensor_from_vec(vec![-1.0f32, 0.5, -0.2, 2.0], (2, 2));
-        let y = elu(x.leaky_traced());
+        let y = elu(x.retaped::<Tape>());
         let yv = y.as_vec();
         assert!((yv[0] - ((-1f32).exp() - 1.0)).abs() < 1e-6 && yv[1] == 0.5);
         let grads = y.sum().backward();
@@ -69,7 +69,7 @@ mod tests {
         let x = dev.tensor_from_vec(vec![1.0f32, 2.0, 3.0, 4.0], (2, 2));
         let w = dev.tensor_from_vec(vec![1.0f32, 0.0, 0.0, 1.0], (2, 2));
         let b = dev.tensor_from_vec(vec![10.0f32, 20.0], (1, 2));
-        let y = affine(x.leaky_traced(), &w, &b);
+        let y = affine(x.retaped::<Tape>(), &w, &b);
         assert_eq!(y.as_vec(), vec![11.0, 22.0, 13.0, 24.0]);
     }
 }

@@ -84,8 +84,10 @@ pub struct Pass {
     /// Rows M = B·K, ordered trajectory-major.
     pub rows: usize,
     pub k: usize,
-    /// Reconstructed trajectory tilde-tau (M, T·D), standardised units.
-    pub canvas: T2,
+    /// Reconstructed trajectory tilde-tau (M × T·D values), standardised units.
+    pub canvas: Vec<f32>,
+    /// log p(tau | z) of each row without constants, (M,).
+    pub rec_canvas: T1,
     /// Σ over active iterations of the skill VAE log-likelihood (no constants), (M,).
     pub rec_vae: T1,
     /// Σ over active iterations of KL(q(z_d) || p(z_d)), (M,).
@@ -254,7 +256,7 @@ impl Skid {
             zs: None,
             c_val: vec![0.0; m],
         };
-        let mut canvas = taped(zeros(self.steps * self.dim));
+        let mut placed = Vec::with_capacity(self.cfg.n_max);
         let taped1 = |t: Tensor<(usize,), f32, Cpu>| t.put_tape(layers::Tape::default());
         let mut rec_vae = taped1(dev.zeros_like(&(m,)));
         let mut kl_d = taped1(dev.zeros_like(&(m,)));
@@ -312,7 +314,6 @@ impl Skid {
             // Window [a, b] with b = min(a + z_d, 1); c_n = b.
             let a = carry.c;
             let sum = a.retaped::<layers::Tape>() + zd.retaped::<layers::Tape>();
-            let sum_val = sum.as_vec();
             let b = sum.minimum(dev.ones_like(&(m, 1)));
             let (av, bv) = (a.as_vec(), b.as_vec());
 
@@ -357,15 +358,8 @@ impl Skid {
                 ) * mask_t;
 
             // 5. insert into the canvas.
-            let edges: Vec<Edges> = sum_val
-                .iter()
-                .map(|&v| Edges {
-                    open_start: n == 0,
-                    open_end: v >= 1.0,
-                })
-                .collect();
-            canvas =
-                canvas + st::insert(x_hat, a, b.retaped::<layers::Tape>(), &edges, &mask, dims);
+            let edges: Vec<Edges> = bv.iter().map(|&v| Edges { open_start: n == 0, open_end: v >= 1.0 }).collect();
+            placed.push(st::Placed { x_hat, a, b: b.retaped::<layers::Tape>(), edges, scale: mask.clone() });
 
             segments.push(
                 (0..m)
@@ -391,10 +385,12 @@ impl Skid {
         if let Some(zs) = carry.zs {
             anchor = anchor + zs.sum() * 0.0;
         }
+        let (rec_canvas, canvas) = st::canvas_log_lik(placed, x, &rows, priors.p_sigma, dims);
         Pass {
             rows: m,
             k,
             canvas,
+            rec_canvas,
             rec_vae,
             kl_d,
             q_sum,
@@ -504,6 +500,8 @@ impl Skid {
 /// Prior of z_d and the skill VAE's likelihood std (Table I).
 #[derive(Clone, Copy, Debug)]
 pub struct Priors {
+    /// p_theta sigma, the likelihood std of the full trajectory.
+    pub p_sigma: f64,
     pub mu_d: f64,
     pub sigma_d: f64,
     pub vae_sigma: f64,

@@ -18,7 +18,6 @@
 //! of the canvas (`lo = 1`, resp. `up = 1`) so steps 0 and T−1 are covered.
 
 use dfdx::prelude::*;
-use dfdx::tensor::Tape as _;
 use num_traits::Float;
 
 /// Smallest window width in steps; keeps `u = (t - A) / (B - A)` finite.
@@ -301,6 +300,85 @@ pub fn insert<T: Tape<f32, Cpu>>(
     out.put_tape(tape)
 }
 
+/// One segment of every row: decoded sub-trajectories and window bounds, taped.
+pub struct Placed<T> {
+    pub x_hat: T2<T>,
+    pub a: T2<T>,
+    pub b: T2<T>,
+    pub edges: Vec<Edges>,
+    /// Per-row factor, the t_eps mask (0 for inactive rows).
+    pub scale: Vec<f32>,
+}
+
+/// The canvas tilde-tau = Σ_n insert(x̂_n, a_n, b_n) and its Gaussian log-likelihood
+/// without constants, `−½ Σ ((tau − tilde-tau)/sigma)²` per row, fused into one op so
+/// no (M, T·D) intermediate is taped. `target` holds B trajectories; row r is
+/// compared with trajectory `rows[r]`. Returns the (M,) log-likelihood and the canvas values.
+pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
+    segments: Vec<Placed<T>>,
+    target: &[f32],
+    rows: &[usize],
+    sigma: f64,
+    dims: Dims,
+) -> (Tensor<(usize,), f32, Cpu, T>, Vec<f32>) {
+    let m = rows.len();
+    let (row_in, row_out) = (dims.sub * dims.dim, dims.steps * dims.dim);
+    let mut tape = T::default();
+    let mut saved = Vec::with_capacity(segments.len());
+    for seg in segments {
+        let (x, tx) = seg.x_hat.split_tape();
+        let (a, ta) = seg.a.split_tape();
+        let (b, tb) = seg.b.split_tape();
+        tape = tape.merge(tx).merge(ta).merge(tb);
+        saved.push((x.as_vec(), a.as_vec(), b.as_vec(), x.ghost(), a.ghost(), b.ghost(), seg.edges, seg.scale));
+    }
+    let mut canvas = vec![0f32; m * row_out];
+    for (xv, av, bv, _, _, _, edges, scale) in &saved {
+        for r in (0..m).filter(|&r| scale[r] != 0.0) {
+            let mut c = vec![0f32; row_out];
+            insert_forward(&xv[r * row_in..(r + 1) * row_in], av[r], bv[r], edges[r], dims, &mut c);
+            canvas[r * row_out..(r + 1) * row_out].iter_mut().zip(c).for_each(|(o, v)| *o += scale[r] * v);
+        }
+    }
+    let inv_var = (1.0 / (sigma * sigma)) as f32;
+    // resid = (tau − tilde-tau) / sigma², kept for the backward pass.
+    let mut resid = vec![0f32; m * row_out];
+    let mut ll = vec![0f32; m];
+    for r in 0..m {
+        let t = &target[rows[r] * row_out..(rows[r] + 1) * row_out];
+        let mut sq = 0f32;
+        for j in 0..row_out {
+            let d = t[j] - canvas[r * row_out + j];
+            sq += d * d;
+            resid[r * row_out + j] = d * inv_var;
+        }
+        ll[r] = -0.5 * sq * inv_var;
+    }
+    let dev = Cpu::default();
+    let out = dev.tensor_from_vec(ll, (m,));
+    let go = out.ghost();
+    tape.add_backward_op(move |grads| {
+        let g_ll = grads.get_or_alloc_mut(&go)?.to_vec();
+        for (xv, av, bv, gx, ga, gb, edges, scale) in &saved {
+            let mut g_x = vec![0f32; m * row_in];
+            let (mut g_a, mut g_b) = (vec![0f32; m], vec![0f32; m]);
+            for r in (0..m).filter(|&r| scale[r] != 0.0) {
+                // d ll / d canvas = resid, times the row's upstream gradient and scale.
+                let g_row: Vec<f32> = resid[r * row_out..(r + 1) * row_out].iter().map(|v| v * g_ll[r] * scale[r]).collect();
+                let x_row = &xv[r * row_in..(r + 1) * row_in];
+                let (da, db) = insert_backward(x_row, av[r], bv[r], edges[r], dims, &g_row, &mut g_x[r * row_in..(r + 1) * row_in]);
+                g_a[r] = da;
+                g_b[r] = db;
+            }
+            accumulate(grads.get_or_alloc_mut(gx)?, &g_x);
+            accumulate(grads.get_or_alloc_mut(ga)?, &g_a);
+            accumulate(grads.get_or_alloc_mut(gb)?, &g_b);
+        }
+        Ok(())
+    });
+    (out.put_tape(tape), canvas)
+}
+
 fn accumulate(dst: &mut [f32], src: &[f32]) {
     dst.iter_mut().zip(src).for_each(|(d, s)| *d += s);
 }
@@ -456,7 +534,7 @@ mod tests {
             dim: 2,
         };
         let xs: Vec<f32> = random(2 * 14, 5).iter().map(|&v| v as f32).collect();
-        let x = dev.tensor_from_vec(xs.clone(), (2, 14)).leaky_traced();
+        let x = dev.tensor_from_vec(xs.clone(), (2, 14));
         let a = dev.tensor_from_vec(vec![0.1313f32, 0.3131], (2, 1));
         let b = dev.tensor_from_vec(vec![0.6171f32, 0.9411], (2, 1));
         let edges = [
@@ -484,5 +562,40 @@ mod tests {
         let (da, _) = insert_backward(&xs[14..], 0.3131, 0.9411, edges[1], dims, &ones, &mut g_x);
         assert!((ga[1] - da).abs() < 1e-4, "{} vs {}", ga[1], da);
         assert_eq!(grads.get(&x).as_vec()[14..], g_x[..]);
+    }
+
+    #[test]
+    fn fused_canvas_matches_insert_plus_gaussian() {
+        type Tp = OwnedTape<f32, Cpu>;
+        let dev = Cpu::default();
+        let dims = Dims { steps: 23, sub: 7, dim: 2 };
+        let f = |v: Vec<f64>| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+        let x1 = dev.tensor_from_vec(f(random(28, 7)), (2, 14));
+        let x2 = dev.tensor_from_vec(f(random(28, 8)), (2, 14));
+        let a1 = dev.tensor_from_vec(vec![0.0f32, 0.0], (2, 1));
+        let b1 = dev.tensor_from_vec(vec![0.4137f32, 0.5519], (2, 1));
+        let b2 = dev.tensor_from_vec(vec![1.0f32, 0.8311], (2, 1));
+        let target = f(random(92, 9));
+        let e1 = vec![Edges { open_start: true, open_end: false }; 2];
+        let e2 = vec![Edges { open_start: false, open_end: true }, Edges { open_start: false, open_end: false }];
+        let segs = vec![
+            Placed { x_hat: x1.retaped::<Tp>(), a: a1.retaped::<Tp>(), b: b1.retaped::<Tp>(), edges: e1.clone(), scale: vec![1.0, 1.0] },
+            Placed { x_hat: x2.retaped::<Tp>(), a: b1.retaped::<Tp>(), b: b2.retaped::<Tp>(), edges: e2.clone(), scale: vec![1.0, 0.0] },
+        ];
+        let (ll, canvas) = canvas_log_lik(segs, &target, &[1, 0], 0.3, dims);
+        let g_fused = ll.sum().backward();
+        // The same through the separate insert op and dfdx arithmetic.
+        let c = insert(x1.retaped::<Tp>(), a1.retaped::<Tp>(), b1.retaped::<Tp>(), &e1, &[1.0, 1.0], dims)
+            + insert(x2.retaped::<Tp>(), b1.retaped::<Tp>(), b2.retaped::<Tp>(), &e2, &[1.0, 0.0], dims);
+        let mut swapped = target[46..].to_vec();
+        swapped.extend_from_slice(&target[..46]);
+        let tgt = dev.tensor_from_vec(swapped, (2, 46));
+        assert!(c.as_vec().iter().zip(&canvas).all(|(p, q)| (p - q).abs() < 1e-6));
+        let ll2 = ((c - tgt).square() * (-0.5 / 0.09)).sum::<(usize,), Axis<1>>();
+        let g_sep = ll2.sum().backward();
+        for t in [&x1, &x2, &b1, &b2] {
+            let (p, q) = (g_fused.get(t).as_vec(), g_sep.get(t).as_vec());
+            assert!(p.iter().zip(&q).all(|(u, v)| (u - v).abs() < 1e-3 * (1.0 + v.abs())), "{p:?} vs {q:?}");
+        }
     }
 }

@@ -9,7 +9,7 @@
 
 mod checkpoint;
 mod outputs;
-mod step;
+pub mod step;
 
 use std::path::Path;
 
@@ -104,6 +104,7 @@ impl Setup {
     pub fn priors(&self) -> Priors {
         let t = &self.cfg.train;
         Priors {
+            p_sigma: t.p_sigma,
             mu_d: t.mu_d,
             sigma_d: t.sigma_d,
             vae_sigma: t.vae_sigma,

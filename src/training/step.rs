@@ -5,7 +5,7 @@ use dfdx::prelude::*;
 
 use super::{Setup, State};
 use crate::model::{ParamStore, Sampling};
-use crate::objective::{batch_prior_kl, capacity, gaussian_log_lik, iwae};
+use crate::objective::{batch_prior_kl, capacity, iwae};
 
 /// Values of the objective's terms in one step (for the curve and the NaN guard).
 pub struct Terms {
@@ -32,14 +32,8 @@ pub fn train_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu
     };
     let pass = model.forward(&w, &x, &p, b, sampling, setup.priors());
 
-    // log p(tau | z) on the canvas against each row's own trajectory.
     let row = model.steps * model.dim;
-    let mut target = Vec::with_capacity(b * k * row);
-    for traj in x.chunks(row) {
-        (0..k).for_each(|_| target.extend_from_slice(traj));
-    }
-    let target = dev.tensor_from_vec(target, (b * k, row));
-    let rec_canvas = gaussian_log_lik(pass.canvas, &target, t.p_sigma);
+    let rec_canvas = pass.rec_canvas;
     let train_ll = iwae_value(&rec_canvas.as_vec(), b, k)
         - row as f64 * (t.p_sigma.ln() + 0.5 * (2.0 * std::f64::consts::PI).ln());
 

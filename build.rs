@@ -1,0 +1,59 @@
+//! Build-time facts for provenance (`src/provenance.rs`): the git commit, the
+//! rustc version, the target, and the versions of the crates whose arithmetic
+//! a result depends on (read from Cargo.lock).
+use std::path::Path;
+use std::process::Command;
+
+/// Crates whose code decides the bits of a result: matrix kernels, RNGs, math, tables.
+const NUMERIC_CRATES: [&str; 11] = ["dfdx", "gemm", "gemm-common", "gemm-f32", "gemm-f64", "matrixmultiply", "rand", "rand_pcg", "rand_distr", "libm", "polars"];
+
+fn main() {
+    let root = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into());
+    let root = Path::new(&root);
+    println!("cargo:rerun-if-changed=build.rs");
+    println!("cargo:rerun-if-changed=Cargo.lock");
+    // Only paths that exist: a missing one would rerun this script (and rebuild the crate) every time.
+    for watched in [".git/HEAD", ".git/refs/heads", ".git/packed-refs"] {
+        if root.join(watched).exists() {
+            println!("cargo:rerun-if-changed={watched}");
+        }
+    }
+    println!("cargo:rustc-env=SKID_GIT_COMMIT={}", git_commit(root));
+    println!("cargo:rustc-env=SKID_RUSTC_VERSION={}", rustc_version());
+    println!("cargo:rustc-env=SKID_TARGET={}", std::env::var("TARGET").unwrap_or_default());
+    println!("cargo:rustc-env=SKID_NUMERIC_CRATES={}", numeric_crates(root));
+}
+
+fn git_commit(root: &Path) -> String {
+    let out = Command::new("git").arg("-C").arg(root).args(["rev-parse", "HEAD"]).output();
+    match out {
+        Ok(o) if o.status.success() => String::from_utf8_lossy(&o.stdout).trim().to_string(),
+        _ => "unknown".into(),
+    }
+}
+
+fn rustc_version() -> String {
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    match Command::new(rustc).arg("-V").output() {
+        Ok(o) if o.status.success() => String::from_utf8_lossy(&o.stdout).trim().to_string(),
+        _ => "unknown".into(),
+    }
+}
+
+/// `name=version` pairs, comma-separated, for the packages in NUMERIC_CRATES.
+fn numeric_crates(root: &Path) -> String {
+    let lock = std::fs::read_to_string(root.join("Cargo.lock")).unwrap_or_default();
+    let mut found = Vec::new();
+    let mut name = None;
+    for line in lock.lines() {
+        if let Some(n) = line.strip_prefix("name = ") {
+            name = Some(n.trim_matches('"').to_string());
+        } else if let (Some(v), Some(n)) = (line.strip_prefix("version = "), name.take()) {
+            if NUMERIC_CRATES.contains(&n.as_str()) {
+                found.push(format!("{n}={}", v.trim_matches('"')));
+            }
+        }
+    }
+    found.sort();
+    found.join(",")
+}

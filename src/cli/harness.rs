@@ -1,0 +1,201 @@
+//! `skid run`, `skid collect` and `skid verify`: glue between the command line
+//! and `crate::harness` / `crate::tables`.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context};
+
+use crate::harness::executor::Trainer;
+use crate::harness::rerun::{rerun, Tolerances, Verdict};
+use crate::harness::{hashes, load_plan, progress::label, run::run_plan, Layout, PlanOptions, SeedRange, Settings, Shard};
+use crate::tables;
+
+#[derive(clap::Subcommand, Debug)]
+pub enum HarnessCommand {
+    /// Run every unfinished job of an experiment spec.
+    Run(RunArgs),
+    /// Collect a spec's finished jobs into results/<spec>/runs.csv and curves.csv.
+    Collect(CollectArgs),
+    /// Check results/SHA256SUMS, or rerun stored jobs and compare (--rerun SPEC).
+    Verify(VerifyArgs),
+}
+
+/// Which jobs of a spec, as `skid run`, `collect` and `verify --rerun` share them.
+#[derive(clap::Args, Debug)]
+pub struct Selection {
+    /// Only the seed indices in A..B (B excluded), or one index A.
+    #[arg(long, value_name = "A..B")]
+    pub seeds: Option<SeedRange>,
+    /// Train this many iterations instead (schedules shortened to match); part of the job id.
+    #[arg(long, value_name = "I", value_parser = clap::value_parser!(u64).range(1..))]
+    pub iterations: Option<u64>,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Place {
+    /// The results folder.
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    pub results: PathBuf,
+    /// Partial outputs, checkpoints and locks [default: scratch/<results name> beside the results].
+    #[arg(long, value_name = "DIR")]
+    pub scratch: Option<PathBuf>,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct RunArgs {
+    /// The experiment spec, e.g. experiments/smoke.yaml.
+    pub spec: PathBuf,
+    /// Jobs run at once, one per worker [default: all cores].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub jobs: Option<u64>,
+    #[command(flatten)]
+    pub select: Selection,
+    /// Run only the I-th of N disjoint slices of the jobs (1 <= I <= N).
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
+    /// Iterations between checkpoints.
+    #[arg(long, value_name = "N", default_value_t = 2000)]
+    pub checkpoint_every: u64,
+    #[command(flatten)]
+    pub place: Place,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct CollectArgs {
+    pub spec: PathBuf,
+    #[command(flatten)]
+    pub select: Selection,
+    /// Another results folder (e.g. from another machine's shard) to merge in first; repeatable.
+    #[arg(long, value_name = "DIR")]
+    pub from: Vec<PathBuf>,
+    #[command(flatten)]
+    pub place: Place,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct VerifyArgs {
+    /// Rerun this spec's stored jobs from scratch and compare them with the stored ones.
+    #[arg(long, value_name = "SPEC")]
+    pub rerun: Option<PathBuf>,
+    #[command(flatten)]
+    pub select: Selection,
+    /// Jobs rerun at once [default: all cores].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub jobs: Option<u64>,
+    /// Tolerances for results from another numeric platform.
+    #[arg(long, value_name = "FILE", default_value = "experiments/tolerances.yaml")]
+    pub tolerances: PathBuf,
+    #[command(flatten)]
+    pub place: Place,
+}
+
+pub fn run(cmd: HarnessCommand) -> anyhow::Result<()> {
+    match cmd {
+        HarnessCommand::Run(a) => run_spec(&a),
+        HarnessCommand::Collect(a) => collect(&a),
+        HarnessCommand::Verify(a) => match &a.rerun {
+            Some(spec) => verify_rerun(spec, &a),
+            None => verify(&a.place.results),
+        },
+    }
+}
+
+fn layout(place: &Place) -> Layout {
+    Layout::new(&place.results, place.scratch.as_deref())
+}
+
+fn settings(jobs: Option<u64>) -> Settings {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    Settings { threads: jobs.map_or(cores, |j| j as usize), show_progress: std::io::stderr().is_terminal() }
+}
+
+fn plan_options(select: &Selection, shard: Option<Shard>) -> PlanOptions {
+    PlanOptions { seeds: select.seeds, iterations: select.iterations, shard }
+}
+
+fn run_spec(a: &RunArgs) -> anyhow::Result<()> {
+    let plan = load_plan(&a.spec, &plan_options(&a.select, a.shard))?;
+    let layout = layout(&a.place);
+    let settings = settings(a.jobs);
+    let shard = a.shard.map_or(String::new(), |s| format!(" (shard {s})"));
+    eprintln!("{}: {} jobs{shard} on {} workers into {}", plan.spec, plan.jobs.len(), settings.threads, layout.spec_dir(&plan.spec).display());
+    let start = Instant::now();
+    let report = run_plan(&plan, &layout, &Trainer { checkpoint_every: a.checkpoint_every }, &settings)?;
+    eprintln!("{}: {} ran, {} already done, {} failed in {:.1} s", plan.spec, report.ran.len(), report.skipped.len(), report.failed.len(), start.elapsed().as_secs_f64());
+    if !report.failed.is_empty() {
+        for (id, e) in &report.failed {
+            eprintln!("  failed {id}: {e}");
+        }
+        bail!("{} of {} jobs failed; rerun the same command to retry them (finished jobs are kept)", report.failed.len(), plan.jobs.len());
+    }
+    Ok(())
+}
+
+fn collect(a: &CollectArgs) -> anyhow::Result<()> {
+    let plan = load_plan(&a.spec, &plan_options(&a.select, None))?;
+    let layout = layout(&a.place);
+    let start = Instant::now();
+    if !a.from.is_empty() {
+        let m = tables::merge_from(&plan, &layout, &a.from)?;
+        eprintln!("merged {} job(s) from {} folder(s)", m.copied.len(), a.from.len());
+        for (id, from) in &m.conflicts {
+            eprintln!("  warning: job {id} differs in {}; kept the copy in {}", from.display(), layout.results.display());
+        }
+    }
+    let tables = tables::collect(&plan, &layout)?;
+    let paths = tables::write_tables(&tables, &plan.spec, &layout)?;
+    eprintln!(
+        "{}: {} runs, {} curve rows ({} planned jobs not finished) in {:.2} s -> {}",
+        plan.spec,
+        tables.runs.height(),
+        tables.curves.height(),
+        tables.missing.len(),
+        start.elapsed().as_secs_f64(),
+        paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+    );
+    Ok(())
+}
+
+fn verify(results: &Path) -> anyhow::Result<()> {
+    let v = hashes::verify(results).with_context(|| format!("verifying {}", results.join(hashes::SUMS_FILE).display()))?;
+    for (what, files) in [("CHANGED", &v.changed), ("MISSING", &v.missing), ("UNLISTED", &v.unlisted)] {
+        for f in files {
+            println!("{what:<9}{}", results.join(f).display());
+        }
+    }
+    if v.passed() {
+        println!("{} files match {}", v.ok, results.join(hashes::SUMS_FILE).display());
+        Ok(())
+    } else {
+        bail!("{} changed, {} missing, {} not listed in {} ({} ok)", v.changed.len(), v.missing.len(), v.unlisted.len(), results.join(hashes::SUMS_FILE).display(), v.ok)
+    }
+}
+
+fn verify_rerun(spec: &Path, a: &VerifyArgs) -> anyhow::Result<()> {
+    let plan = load_plan(spec, &plan_options(&a.select, None))?;
+    let tol = Tolerances::load(&a.tolerances)?;
+    let verdicts = rerun(&plan, &layout(&a.place), &Trainer { checkpoint_every: 0 }, &settings(a.jobs), &tol)?;
+    let mut failed = 0;
+    for (job, verdict) in &verdicts {
+        failed += usize::from(!verdict.passed());
+        match verdict {
+            Verdict::Identical => println!("IDENTICAL {}", label(job)),
+            Verdict::Defect { files } => println!("DEFECT    {}: same platform fingerprint but different: {}", label(job), files.join(", ")),
+            Verdict::Failed(e) => println!("FAILED    {}: {e}", label(job)),
+            Verdict::OtherPlatform { stored, here, diffs } => {
+                println!("PLATFORM  {}: different platform (stored {stored}, here {here})", label(job));
+                for d in diffs {
+                    let mark = if d.passed() { "pass" } else { "FAIL" };
+                    println!("          {mark} {:<40} max rel diff {:.3e} (tolerance {:.1e})", d.metric, d.max_rel, d.tolerance);
+                }
+            }
+        }
+    }
+    if failed > 0 {
+        bail!("{failed} of {} rerun jobs did not reproduce", verdicts.len());
+    }
+    println!("{} jobs reproduced", verdicts.len());
+    Ok(())
+}

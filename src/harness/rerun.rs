@@ -1,0 +1,292 @@
+//! `skid verify --rerun`: run stored jobs again from scratch in a temporary
+//! folder and compare. Same bits: reproduced. Different bits on the same
+//! numeric platform: a defect (a run must be a pure function of its config).
+//! Different platform: the largest relative difference per metric, judged
+//! against the tolerances in a YAML file (`experiments/tolerances.yaml`).
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use serde::Deserialize;
+
+use super::executor::Executor;
+use super::plan::{Job, Plan};
+use super::record::{JobRecord, JOB_FILE};
+use super::run::{run_plan, Layout, Settings};
+use crate::provenance::Platform;
+
+/// Largest allowed relative difference per metric (`curve.csv:test_ll`,
+/// `summary.json:final.test_ll`, `segments.csv:*` for every column of a file,
+/// `params.safetensors` for a binary file as a whole), with a default for the rest.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerances {
+    pub default: f64,
+    #[serde(default)]
+    pub metrics: BTreeMap<String, f64>,
+}
+
+impl Tolerances {
+    pub fn load(path: &Path) -> anyhow::Result<Self> {
+        let text = fs::read_to_string(path).with_context(|| format!("reading the tolerances {}", path.display()))?;
+        serde_saphyr::from_str(&text).with_context(|| format!("parsing the tolerances {}", path.display()))
+    }
+
+    /// The tolerance of `file:column`: its own entry, else `file:*`, else the default.
+    pub fn of(&self, metric: &str) -> f64 {
+        let file_wide = metric.split_once(':').map(|(f, _)| format!("{f}:*"));
+        let found = self.metrics.get(metric).or_else(|| file_wide.and_then(|f| self.metrics.get(&f)));
+        found.copied().unwrap_or(self.default)
+    }
+}
+
+/// The largest relative difference of one metric over all its values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetricDiff {
+    pub metric: String,
+    pub max_rel: f64,
+    pub tolerance: f64,
+}
+
+impl MetricDiff {
+    pub fn passed(&self) -> bool {
+        self.max_rel <= self.tolerance
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Verdict {
+    /// Every output file is byte-identical.
+    Identical,
+    /// Same platform fingerprint, different files: a defect.
+    Defect { files: Vec<String> },
+    /// Another numeric platform: per-metric differences against tolerances.
+    OtherPlatform { stored: String, here: String, diffs: Vec<MetricDiff> },
+    /// The rerun itself failed.
+    Failed(String),
+}
+
+impl Verdict {
+    pub fn passed(&self) -> bool {
+        match self {
+            Verdict::Identical => true,
+            Verdict::OtherPlatform { diffs, .. } => diffs.iter().all(MetricDiff::passed),
+            Verdict::Defect { .. } | Verdict::Failed(_) => false,
+        }
+    }
+}
+
+/// Reruns the stored jobs of `plan` (those not stored are skipped) and judges each.
+pub fn rerun(plan: &Plan, stored: &Layout, exec: &dyn Executor, settings: &Settings, tol: &Tolerances) -> anyhow::Result<Vec<(Job, Verdict)>> {
+    let jobs: Vec<Job> = plan.jobs.iter().filter(|j| stored.job_dir(j).exists()).cloned().collect();
+    anyhow::ensure!(!jobs.is_empty(), "none of the {} planned jobs of `{}` is stored in {}; nothing to rerun", plan.jobs.len(), plan.spec, stored.results.display());
+    let tmp = TempDir::new()?;
+    let fresh = Layout::new(&tmp.0.join("results"), Some(&tmp.0.join("scratch")));
+    let report = run_plan(&Plan { spec: plan.spec.clone(), jobs: jobs.clone() }, &fresh, exec, settings)?;
+    let here = Platform::detect().fingerprint();
+    let mut verdicts = Vec::new();
+    for job in jobs {
+        let verdict = match report.failed.iter().find(|(id, _)| *id == job.id) {
+            Some((_, e)) => Verdict::Failed(e.clone()),
+            None => judge(&stored.job_dir(&job), &fresh.job_dir(&job), &here, tol)?,
+        };
+        verdicts.push((job, verdict));
+    }
+    Ok(verdicts)
+}
+
+fn judge(stored: &Path, fresh: &Path, here: &str, tol: &Tolerances) -> anyhow::Result<Verdict> {
+    let differing = differing_files(stored, fresh)?;
+    if differing.is_empty() {
+        return Ok(Verdict::Identical);
+    }
+    let stored_fp = JobRecord::read(stored)?.provenance.fingerprint;
+    if stored_fp == here {
+        return Ok(Verdict::Defect { files: differing });
+    }
+    let mut diffs = Vec::new();
+    for name in &differing {
+        diffs.extend(metric_diffs(name, &stored.join(name), &fresh.join(name), tol)?);
+    }
+    Ok(Verdict::OtherPlatform { stored: stored_fp, here: here.to_string(), diffs })
+}
+
+/// Output files (all but job.yaml) that are missing on one side or differ in a byte.
+fn differing_files(a: &Path, b: &Path) -> anyhow::Result<Vec<String>> {
+    let names = |d: &Path| -> anyhow::Result<Vec<String>> {
+        let mut v: Vec<String> = fs::read_dir(d)?.flatten().map(|e| e.file_name().to_string_lossy().into_owned()).filter(|n| n != JOB_FILE).collect();
+        v.sort();
+        Ok(v)
+    };
+    let mut all = names(a)?;
+    all.extend(names(b)?);
+    all.sort();
+    all.dedup();
+    Ok(all.into_iter().filter(|n| fs::read(a.join(n)).ok() != fs::read(b.join(n)).ok()).collect())
+}
+
+/// |a − b| / max(|a|, |b|); 0 for two equal values (zeros and NaNs included).
+pub fn relative_difference(a: f64, b: f64) -> f64 {
+    if a == b || (a.is_nan() && b.is_nan()) {
+        0.0
+    } else {
+        let d = (a - b).abs() / a.abs().max(b.abs());
+        if d.is_nan() {
+            f64::INFINITY
+        } else {
+            d
+        }
+    }
+}
+
+/// Per numeric column (CSV) or leaf (JSON) of one file, the largest relative difference.
+/// A file that is neither, or whose shape changed, counts as one infinitely different metric.
+fn metric_diffs(name: &str, stored: &Path, fresh: &Path, tol: &Tolerances) -> anyhow::Result<Vec<MetricDiff>> {
+    let values = match Path::new(name).extension().and_then(|e| e.to_str()) {
+        Some("csv") => csv_values(stored).and_then(|a| Ok((a, csv_values(fresh)?))).ok(),
+        Some("json") => json_values(stored).and_then(|a| Ok((a, json_values(fresh)?))).ok(),
+        _ => None,
+    };
+    let whole = |m: String| vec![MetricDiff { tolerance: tol.of(&m), metric: m, max_rel: f64::INFINITY }];
+    let Some((a, b)) = values else { return Ok(whole(name.to_string())) };
+    let mut out = Vec::new();
+    for (key, va) in &a {
+        let metric = format!("{name}:{key}");
+        let max_rel = match b.get(key) {
+            Some(vb) if vb.len() == va.len() => va.iter().zip(vb).map(|(x, y)| relative_difference(*x, *y)).fold(0.0, f64::max),
+            _ => f64::INFINITY,
+        };
+        if max_rel > 0.0 {
+            out.push(MetricDiff { tolerance: tol.of(&metric), metric, max_rel });
+        }
+    }
+    if out.is_empty() {
+        // Same numbers, different bytes (text columns or formatting).
+        return Ok(whole(name.to_string()));
+    }
+    Ok(out)
+}
+
+/// Column name → values of a CSV file; text cells that are not numbers become NaN.
+fn csv_values(path: &Path) -> anyhow::Result<BTreeMap<String, Vec<f64>>> {
+    let text = fs::read_to_string(path)?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let mut cols: BTreeMap<String, Vec<f64>> = header.iter().map(|h| (h.to_string(), Vec::new())).collect();
+    for line in lines {
+        for (h, cell) in header.iter().zip(line.split(',')) {
+            cols.get_mut(*h).expect("a header column").push(cell.trim().parse().unwrap_or(f64::NAN));
+        }
+    }
+    Ok(cols)
+}
+
+/// Dotted key → value of every numeric leaf of a JSON file (provenance and config left out).
+fn json_values(path: &Path) -> anyhow::Result<BTreeMap<String, Vec<f64>>> {
+    let v: serde_json::Value = serde_json::from_slice(&fs::read(path)?)?;
+    let mut leaves = Vec::new();
+    crate::tables::flatten_json(&v, &mut leaves);
+    Ok(leaves.into_iter().filter_map(|(k, v)| v.as_f64().map(|x| (k, vec![x]))).collect())
+}
+
+/// A temporary folder removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new() -> anyhow::Result<Self> {
+        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
+        let dir = std::env::temp_dir().join(format!("skid-rerun-{}-{nanos}", std::process::id()));
+        fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        Ok(Self(dir))
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::harness::executor::fake::Fake;
+    use crate::harness::{PlanOptions, Spec};
+
+    const SPEC: &str = "dataset: synthetic-1d\nseeds: 2\ntrain: {iterations: 60, eval_every: 20}\n";
+
+    fn setup() -> (tempfile::TempDir, Plan, Layout, Settings, Tolerances) {
+        let dir = tempfile::tempdir().unwrap();
+        let plan = Plan::new(&Spec::parse(Path::new("re.yaml"), SPEC.as_bytes()).unwrap(), &PlanOptions::default()).unwrap();
+        let layout = Layout::new(&dir.path().join("results"), None);
+        let settings = Settings { threads: 2, show_progress: false };
+        run_plan(&plan, &layout, &Fake::default(), &settings).unwrap();
+        let tol = Tolerances { default: 0.0, metrics: [("curve.csv:test_ll".to_string(), 0.5)].into() };
+        (dir, plan, layout, settings, tol)
+    }
+
+    /// Rewrites the first data row's test_ll of a stored curve (the last CSV column).
+    fn nudge_curve(dir: &Path) {
+        let path = dir.join("curve.csv");
+        let text = fs::read_to_string(&path).unwrap();
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let mut cells: Vec<String> = lines[1].split(',').map(String::from).collect();
+        let v: f64 = cells[2].parse().unwrap();
+        cells[2] = format!("{}", v * 1.25 - 0.5);
+        lines[1] = cells.join(",");
+        fs::write(&path, lines.join("\n") + "\n").unwrap();
+    }
+
+    #[test]
+    fn an_untouched_result_reruns_bit_identical() {
+        let (_d, plan, layout, settings, tol) = setup();
+        let v = rerun(&plan, &layout, &Fake::default(), &settings, &tol).unwrap();
+        assert_eq!(v.len(), 2);
+        assert!(v.iter().all(|(_, v)| *v == Verdict::Identical));
+    }
+
+    #[test]
+    fn a_difference_on_the_same_platform_is_a_defect_naming_the_file() {
+        let (_d, plan, layout, settings, tol) = setup();
+        nudge_curve(&layout.job_dir(&plan.jobs[0]));
+        let v = rerun(&plan, &layout, &Fake::default(), &settings, &tol).unwrap();
+        assert_eq!(v[0].1, Verdict::Defect { files: vec!["curve.csv".into()] });
+        assert!(!v[0].1.passed() && v[1].1 == Verdict::Identical);
+    }
+
+    #[test]
+    fn a_difference_on_another_platform_is_judged_per_metric() {
+        let (_d, plan, layout, settings, tol) = setup();
+        let dir = layout.job_dir(&plan.jobs[0]);
+        nudge_curve(&dir);
+        let mut rec = JobRecord::read(&dir).unwrap();
+        rec.provenance.fingerprint = "0000000000000000".into();
+        rec.write(&dir).unwrap();
+        let v = rerun(&plan, &layout, &Fake::default(), &settings, &tol).unwrap();
+        let Verdict::OtherPlatform { stored, diffs, .. } = &v[0].1 else { panic!("{:?}", v[0].1) };
+        assert_eq!(stored, "0000000000000000");
+        assert_eq!(diffs.len(), 1, "{diffs:?}");
+        assert_eq!((diffs[0].metric.as_str(), diffs[0].tolerance), ("curve.csv:test_ll", 0.5));
+        assert!(diffs[0].max_rel > 0.0 && diffs[0].max_rel.is_finite());
+        let strict = Tolerances { default: 0.0, metrics: BTreeMap::new() };
+        let v = rerun(&plan, &layout, &Fake::default(), &settings, &strict).unwrap();
+        assert!(!v[0].1.passed());
+    }
+
+    #[test]
+    fn tolerances_fall_back_from_metric_to_file_to_default() {
+        let t: Tolerances = serde_saphyr::from_str("default: 0.1\nmetrics:\n  curve.csv:test_ll: 0.2\n  segments.csv:*: 0.3\n  params.safetensors: .inf\n").unwrap();
+        assert_eq!((t.of("curve.csv:test_ll"), t.of("curve.csv:kl_d"), t.of("segments.csv:x")), (0.2, 0.1, 0.3));
+        assert_eq!(t.of("params.safetensors"), f64::INFINITY);
+    }
+
+    #[test]
+    fn relative_differences_handle_zeros_and_nans() {
+        assert_eq!(relative_difference(0.0, 0.0), 0.0);
+        assert_eq!(relative_difference(f64::NAN, f64::NAN), 0.0);
+        assert_eq!(relative_difference(2.0, 1.0), 0.5);
+        assert_eq!(relative_difference(1.0, f64::NAN), f64::INFINITY);
+    }
+}

@@ -1,0 +1,173 @@
+//! `skid collect`: every finished job of a spec read into Polars and written as
+//! two tables the figure code reads, and nothing else:
+//!
+//! - `results/<spec>/runs.csv`: one row per job: `job_id`, `seed_index`,
+//!   `seed`, one column per sweep path (e.g. `model.skills`), then every
+//!   scalar of `summary.json` flattened with dots (`final.test_ll`, `best.test_ll`, ...);
+//! - `results/<spec>/curves.csv`: one row per job × eval step: the same job
+//!   columns, then the columns of the job's `curve.csv`.
+//!
+//! Rows are sorted stably by the sweep columns, then `seed_index` (then
+//! `iteration`). [`bands`] gives the median and quantile bands of Fig. 5.
+
+mod bands;
+mod columns;
+mod merge;
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context};
+use polars::prelude::*;
+use serde_json::Value as J;
+
+use crate::harness::atomic::write_atomic;
+use crate::harness::hashes;
+use crate::harness::run::Layout;
+use crate::harness::{Job, Plan};
+pub use bands::{bands, BAND_QUANTILES};
+use columns::{flatten, json_column};
+pub use merge::{merge_from, MergeReport};
+
+/// Every scalar of a `summary.json` as (dotted key, value), without `config` and `provenance`.
+pub fn flatten_json(v: &J, out: &mut Vec<(String, J)>) {
+    flatten("", v, out);
+}
+
+pub const RUNS_FILE: &str = "runs.csv";
+pub const CURVES_FILE: &str = "curves.csv";
+
+/// The two tables of a spec, and the planned jobs that are not finished.
+pub struct Tables {
+    pub runs: DataFrame,
+    pub curves: DataFrame,
+    /// Ids of planned jobs without a finished folder (left out of the tables).
+    pub missing: Vec<String>,
+}
+
+/// The columns that identify a job, with this job's values.
+fn job_keys(job: &Job) -> Vec<(String, J)> {
+    let mut keys = vec![("job_id".to_string(), J::from(job.id.clone())), ("seed_index".into(), J::from(job.seed_index)), ("seed".into(), J::from(job.config.train.seed))];
+    keys.extend(job.point.iter().cloned());
+    keys
+}
+
+/// Reads the finished jobs of `plan` from `results` into the two tables.
+pub fn collect(plan: &Plan, layout: &Layout) -> anyhow::Result<Tables> {
+    let (done, missing): (Vec<&Job>, Vec<&Job>) = plan.jobs.iter().partition(|j| layout.job_dir(j).exists());
+    if done.is_empty() {
+        bail!("no finished job of `{}` in {}: run `skid run` first ({} planned)", plan.spec, layout.spec_dir(&plan.spec).display(), plan.jobs.len());
+    }
+    let sort_keys: Vec<String> = plan.jobs[0].point.iter().map(|(p, _)| p.clone()).chain(["seed_index".to_string()]).collect();
+    let runs = sorted(runs_table(&done, layout)?, &sort_keys)?;
+    let mut curve_keys = sort_keys.clone();
+    let curves = curves_table(&done, layout)?;
+    if curves.schema().contains("iteration") {
+        curve_keys.push("iteration".into());
+    }
+    let curves = sorted(curves, &curve_keys)?;
+    Ok(Tables { runs, curves, missing: missing.iter().map(|j| j.id.clone()).collect() })
+}
+
+fn sorted(df: DataFrame, by: &[String]) -> PolarsResult<DataFrame> {
+    df.sort(by, SortMultipleOptions::new().with_maintain_order(true))
+}
+
+/// Builds a frame from named JSON value columns (one value per row).
+fn frame(names: &[String], values: Vec<Vec<Option<J>>>, height: usize) -> PolarsResult<DataFrame> {
+    let columns = names.iter().zip(values).map(|(n, v)| json_column(n, &v)).collect::<PolarsResult<Vec<_>>>()?;
+    DataFrame::new(height, columns)
+}
+
+fn runs_table(jobs: &[&Job], layout: &Layout) -> anyhow::Result<DataFrame> {
+    let mut rows: Vec<Vec<(String, J)>> = Vec::new();
+    for job in jobs {
+        let path = layout.job_dir(job).join("summary.json");
+        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+        let summary: J = serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+        let mut row = job_keys(job);
+        flatten("", &summary, &mut row);
+        rows.push(row);
+    }
+    let mut names: Vec<String> = Vec::new();
+    for (name, _) in rows.iter().flatten() {
+        if !names.contains(name) {
+            names.push(name.clone());
+        }
+    }
+    let values = names.iter().map(|n| rows.iter().map(|r| r.iter().find(|(k, _)| k == n).map(|(_, v)| v.clone())).collect()).collect();
+    Ok(frame(&names, values, rows.len())?)
+}
+
+fn curves_table(jobs: &[&Job], layout: &Layout) -> anyhow::Result<DataFrame> {
+    let mut all: Option<DataFrame> = None;
+    let mut heights = Vec::new();
+    for job in jobs {
+        let path = layout.job_dir(job).join("curve.csv");
+        let df = read_curve(&path)?;
+        heights.push(df.height());
+        match &mut all {
+            None => all = Some(df),
+            Some(a) if a.schema() == df.schema() => {
+                a.vstack_mut_owned(df)?;
+            }
+            Some(a) => bail!("{} has the columns {:?}, but the first job's curve has {:?}; collect jobs of one trainer version", path.display(), df.get_column_names(), a.get_column_names()),
+        }
+    }
+    let curves = all.expect("at least one finished job");
+    let keys: Vec<Vec<(String, J)>> = jobs.iter().map(|j| job_keys(j)).collect();
+    let names: Vec<String> = keys[0].iter().map(|(n, _)| n.clone()).collect();
+    let values = (0..names.len()).map(|c| keys.iter().zip(&heights).flat_map(|(k, &h)| std::iter::repeat_n(Some(k[c].1.clone()), h)).collect()).collect();
+    let mut table = frame(&names, values, curves.height())?;
+    table.hstack_mut(curves.columns())?;
+    Ok(table)
+}
+
+/// Reads one `curve.csv`: `iteration` as Int64, every other numeric (or empty) column as Float64,
+/// so curves of different jobs stack whatever their values look like.
+pub fn read_curve(path: &Path) -> anyhow::Result<DataFrame> {
+    let df = read_csv(path)?;
+    let mut columns = Vec::new();
+    for c in df.columns() {
+        let numeric = c.dtype().is_primitive_numeric() || c.null_count() == c.len();
+        let cast = match (c.name().as_str(), numeric) {
+            ("iteration", _) => c.cast(&DataType::Int64)?,
+            (_, true) => c.cast(&DataType::Float64)?,
+            _ => c.clone(),
+        };
+        columns.push(cast);
+    }
+    Ok(DataFrame::new(df.height(), columns)?)
+}
+
+/// Reads a CSV file with a header, inferring column types from every row.
+pub fn read_csv(path: &Path) -> anyhow::Result<DataFrame> {
+    let df = CsvReadOptions::default()
+        .with_has_header(true)
+        .with_infer_schema_length(None)
+        .try_into_reader_with_file_path(Some(path.to_path_buf()))
+        .and_then(|r| r.finish())
+        .map_err(anyhow::Error::from)
+        .with_context(|| format!("reading {}", path.display()))?;
+    Ok(df)
+}
+
+/// The bytes of `df` as CSV (header, `,`, shortest round-trip floats).
+pub fn csv_bytes(df: &DataFrame) -> PolarsResult<Vec<u8>> {
+    let mut out = Vec::new();
+    CsvWriter::new(&mut out).include_header(true).finish(&mut df.clone())?;
+    Ok(out)
+}
+
+/// Writes `runs.csv` and `curves.csv` atomically and adds them to SHA256SUMS.
+pub fn write_tables(tables: &Tables, spec: &str, layout: &Layout) -> anyhow::Result<Vec<PathBuf>> {
+    let dir = layout.spec_dir(spec);
+    let paths = vec![dir.join(RUNS_FILE), dir.join(CURVES_FILE)];
+    for (path, df) in paths.iter().zip([&tables.runs, &tables.curves]) {
+        write_atomic(path, &csv_bytes(df)?).with_context(|| format!("writing {}", path.display()))?;
+    }
+    hashes::record(&layout.results, &layout.sums_lock(), &paths).context("updating SHA256SUMS")?;
+    Ok(paths)
+}
+
+#[cfg(test)]
+mod tests;
