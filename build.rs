@@ -5,7 +5,19 @@ use std::path::Path;
 use std::process::Command;
 
 /// Crates whose code decides the bits of a result: matrix kernels, RNGs, math, tables.
-const NUMERIC_CRATES: [&str; 11] = ["dfdx", "gemm", "gemm-common", "gemm-f32", "gemm-f64", "matrixmultiply", "rand", "rand_pcg", "rand_distr", "libm", "polars"];
+const NUMERIC_CRATES: [&str; 11] = [
+    "dfdx",
+    "gemm",
+    "gemm-common",
+    "gemm-f32",
+    "gemm-f64",
+    "matrixmultiply",
+    "rand",
+    "rand_pcg",
+    "rand_distr",
+    "libm",
+    "polars",
+];
 
 fn main() {
     let root = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into());
@@ -20,12 +32,22 @@ fn main() {
     }
     println!("cargo:rustc-env=SKID_GIT_COMMIT={}", git_commit(root));
     println!("cargo:rustc-env=SKID_RUSTC_VERSION={}", rustc_version());
-    println!("cargo:rustc-env=SKID_TARGET={}", std::env::var("TARGET").unwrap_or_default());
-    println!("cargo:rustc-env=SKID_NUMERIC_CRATES={}", numeric_crates(root));
+    println!(
+        "cargo:rustc-env=SKID_TARGET={}",
+        std::env::var("TARGET").unwrap_or_default()
+    );
+    println!(
+        "cargo:rustc-env=SKID_NUMERIC_CRATES={}",
+        numeric_crates(root)
+    );
 }
 
 fn git_commit(root: &Path) -> String {
-    let out = Command::new("git").arg("-C").arg(root).args(["rev-parse", "HEAD"]).output();
+    let out = Command::new("git")
+        .arg("-C")
+        .arg(root)
+        .args(["rev-parse", "HEAD"])
+        .output();
     match out {
         Ok(o) if o.status.success() => String::from_utf8_lossy(&o.stdout).trim().to_string(),
         _ => "unknown".into(),

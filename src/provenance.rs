@@ -82,7 +82,9 @@ fn numeric_crates() -> BTreeMap<String, String> {
         .filter_map(|p| p.split_once('='))
         .map(|(n, v)| (n.to_string(), v.to_string()))
         .fold(BTreeMap::new(), |mut m, (n, v)| {
-            m.entry(n).and_modify(|old: &mut String| *old = format!("{old}+{v}")).or_insert(v);
+            m.entry(n)
+                .and_modify(|old: &mut String| *old = format!("{old}+{v}"))
+                .or_insert(v);
             m
         })
 }
@@ -120,13 +122,22 @@ fn simd_level() -> &'static str {
 fn caches() -> BTreeMap<String, String> {
     let mut out = BTreeMap::new();
     let base = std::path::Path::new("/sys/devices/system/cpu/cpu0/cache");
-    let Ok(entries) = std::fs::read_dir(base) else { return out };
+    let Ok(entries) = std::fs::read_dir(base) else {
+        return out;
+    };
     for entry in entries.flatten() {
-        let read = |f: &str| std::fs::read_to_string(entry.path().join(f)).map(|s| s.trim().to_string()).ok();
-        let (Some(level), Some(kind), Some(size)) = (read("level"), read("type"), read("size")) else { continue };
+        let read = |f: &str| {
+            std::fs::read_to_string(entry.path().join(f))
+                .map(|s| s.trim().to_string())
+                .ok()
+        };
+        let (Some(level), Some(kind), Some(size)) = (read("level"), read("type"), read("size"))
+        else {
+            continue;
+        };
         let suffix = match kind.as_str() {
             "Data" => "d",
-            "Instruction" => "i",
+            "Instruction" => continue, // code caches do not change arithmetic
             _ => "",
         };
         out.insert(format!("L{level}{suffix}"), size);
@@ -137,9 +148,18 @@ fn caches() -> BTreeMap<String, String> {
 /// CPU model name and flags from /proc/cpuinfo (Linux); the arch elsewhere.
 fn cpu_info() -> (String, Vec<String>) {
     let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let field = |name: &str| info.lines().find(|l| l.split(':').next().is_some_and(|k| k.trim() == name)).and_then(|l| l.split_once(':')).map(|(_, v)| v.trim().to_string());
-    let model = field("model name").or_else(|| field("CPU part")).unwrap_or_else(|| std::env::consts::ARCH.into());
-    let flags = field("flags").or_else(|| field("Features")).unwrap_or_default();
+    let field = |name: &str| {
+        info.lines()
+            .find(|l| l.split(':').next().is_some_and(|k| k.trim() == name))
+            .and_then(|l| l.split_once(':'))
+            .map(|(_, v)| v.trim().to_string())
+    };
+    let model = field("model name")
+        .or_else(|| field("CPU part"))
+        .unwrap_or_else(|| std::env::consts::ARCH.into());
+    let flags = field("flags")
+        .or_else(|| field("Features"))
+        .unwrap_or_default();
     (model, flags.split_whitespace().map(String::from).collect())
 }
 
@@ -156,6 +176,10 @@ mod tests {
         assert!(!p.rustc.is_empty() && !p.platform.simd.is_empty());
         let mut other = p.platform.clone();
         other.caches.insert("L2".into(), "1024K".into());
-        assert_ne!(other.fingerprint(), p.fingerprint, "cache sizes enter the fingerprint");
+        assert_ne!(
+            other.fingerprint(),
+            p.fingerprint,
+            "cache sizes enter the fingerprint"
+        );
     }
 }

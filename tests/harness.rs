@@ -16,13 +16,21 @@ fn smoke() -> PathBuf {
 
 fn skid(args: &[&str], results: &Path) -> Command {
     let mut c = Command::new(SKID);
-    c.args(args).arg("--results").arg(results).current_dir(env!("CARGO_MANIFEST_DIR"));
+    c.args(args)
+        .arg("--results")
+        .arg(results)
+        .current_dir(env!("CARGO_MANIFEST_DIR"));
     c
 }
 
 fn ok(mut c: Command) -> Output {
     let out = c.output().expect("skid starts");
-    assert!(out.status.success(), "skid failed:\n{}\n{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "skid failed:\n{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
     out
 }
 
@@ -38,7 +46,12 @@ fn sums(results: &Path) -> String {
 }
 
 fn job_dirs(results: &Path) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = fs::read_dir(results.join("smoke")).unwrap().flatten().map(|e| e.path()).filter(|p| p.is_dir()).collect();
+    let mut v: Vec<PathBuf> = fs::read_dir(results.join("smoke"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.is_dir())
+        .collect();
     v.sort();
     v
 }
@@ -62,7 +75,13 @@ fn run_collect_and_verify_then_a_rerun_runs_nothing() {
     let dirs = job_dirs(results);
     assert_eq!(dirs.len(), 3, "3 seeds give 3 jobs");
     for d in &dirs {
-        for f in ["curve.csv", "summary.json", "segments.csv", "library.csv", "job.yaml"] {
+        for f in [
+            "curve.csv",
+            "summary.json",
+            "segments.csv",
+            "library.csv",
+            "job.yaml",
+        ] {
             assert!(d.join(f).is_file(), "{} lacks {f}", d.display());
         }
     }
@@ -72,7 +91,11 @@ fn run_collect_and_verify_then_a_rerun_runs_nothing() {
     copy_tree(reference().1.as_path(), &results);
     let before = sums(&results);
     let again = run(&results, &["--jobs", "2"]);
-    assert!(String::from_utf8_lossy(&again.stderr).contains("0 ran, 3 already done, 0 failed"), "{}", String::from_utf8_lossy(&again.stderr));
+    assert!(
+        String::from_utf8_lossy(&again.stderr).contains("0 ran, 3 already done, 0 failed"),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
     assert_eq!(sums(&results), before);
     ok(skid(&["collect", smoke().to_str().unwrap()], &results));
     let runs = fs::read_to_string(results.join("smoke/runs.csv")).unwrap();
@@ -91,13 +114,41 @@ fn a_sigkilled_run_resumes_to_the_hashes_of_an_uninterrupted_run() {
     let results = dir.path().join("results");
     let smoke = smoke();
     // A "random" point between 20 % and 80 % of an uninterrupted run.
-    let frac = 0.2 + 0.6 * f64::from(std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().subsec_nanos() % 1000) / 1000.0;
-    let mut child = skid(&["run", smoke.to_str().unwrap(), "--jobs", "2", "--checkpoint-every", "20"], &results).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+    let frac = 0.2
+        + 0.6
+            * f64::from(
+                std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .unwrap()
+                    .subsec_nanos()
+                    % 1000,
+            )
+            / 1000.0;
+    let mut child = skid(
+        &[
+            "run",
+            smoke.to_str().unwrap(),
+            "--jobs",
+            "2",
+            "--checkpoint-every",
+            "20",
+        ],
+        &results,
+    )
+    .stdout(Stdio::null())
+    .stderr(Stdio::null())
+    .spawn()
+    .unwrap();
     std::thread::sleep(wall.mul_f64(frac));
     child.kill().unwrap(); // SIGKILL on Unix
     child.wait().unwrap();
     run(&results, &["--jobs", "2", "--checkpoint-every", "20"]);
-    assert_eq!(sums(&results), sums(reference), "killed at {:.0} % of the run", frac * 100.0);
+    assert_eq!(
+        sums(&results),
+        sums(reference),
+        "killed at {:.0} % of the run",
+        frac * 100.0
+    );
 }
 
 #[test]
@@ -114,15 +165,29 @@ fn two_concurrent_runs_do_every_job_once() {
     let dir = tempfile::tempdir().unwrap();
     let results = dir.path().join("results");
     let smoke = smoke();
-    let spawn = || skid(&["run", smoke.to_str().unwrap(), "--jobs", "1"], &results).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let spawn = || {
+        skid(&["run", smoke.to_str().unwrap(), "--jobs", "1"], &results)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
     let (a, b) = (spawn(), spawn());
     let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
     let mut ran = 0;
     for out in [&a, &b] {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(out.status.success(), "{err}");
-        let line = err.lines().find(|l| l.contains(" ran, ")).expect("a summary line");
-        ran += line.split(": ").nth(1).and_then(|s| s.split(' ').next()).and_then(|n| n.parse::<usize>().ok()).expect("a count");
+        let line = err
+            .lines()
+            .find(|l| l.contains(" ran, "))
+            .expect("a summary line");
+        ran += line
+            .split(": ")
+            .nth(1)
+            .and_then(|s| s.split(' ').next())
+            .and_then(|n| n.parse::<usize>().ok())
+            .expect("a count");
     }
     assert_eq!(ran, 3, "the two runs ran each of the 3 jobs once");
     assert_eq!(job_dirs(&results).len(), 3);
@@ -142,29 +207,76 @@ fn verify_names_a_tampered_file() {
     let out = skid(&["verify"], &results).output().unwrap();
     assert!(!out.status.success());
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains(&format!("CHANGED  {}", victim.display())), "{stdout}");
-    assert_eq!(stdout.lines().filter(|l| l.starts_with("CHANGED")).count(), 1);
+    assert!(
+        stdout.contains(&format!("CHANGED  {}", victim.display())),
+        "{stdout}"
+    );
+    assert_eq!(
+        stdout.lines().filter(|l| l.starts_with("CHANGED")).count(),
+        1
+    );
 }
 
 #[test]
 fn verify_rerun_reproduces_a_stored_job_bit_for_bit() {
     let (_d, reference, _) = reference();
-    let out = ok(skid(&["verify", "--rerun", smoke().to_str().unwrap(), "--seeds", "1"], reference));
+    let out = ok(skid(
+        &[
+            "verify",
+            "--rerun",
+            smoke().to_str().unwrap(),
+            "--seeds",
+            "1",
+        ],
+        reference,
+    ));
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("IDENTICAL") && stdout.contains("1 jobs reproduced"), "{stdout}");
+    assert!(
+        stdout.contains("IDENTICAL") && stdout.contains("1 jobs reproduced"),
+        "{stdout}"
+    );
 }
 
 #[test]
-fn a_malformed_spec_fails_before_anything_is_written() {
-    let dir = tempfile::tempdir().unwrap();
-    let spec = dir.path().join("bad.yaml");
-    fs::write(&spec, "dataset: synthetic-1d\nseeds: 3\nmodel:\n  skils: 4\n").unwrap();
-    let results = dir.path().join("results");
-    let out = skid(&["run", spec.to_str().unwrap()], &results).output().unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("bad.yaml:4:3: `model.skils`: unknown key"), "{err}");
-    assert!(!results.exists() && !dir.path().join("scratch").exists(), "nothing was created");
+fn malformed_specs_fail_before_anything_is_written() {
+    let cases: [(&[u8], &str); 5] = [
+        (
+            b"dataset: synthetic-1d\nseeds: 3\nmodel:\n  skils: 4\n",
+            "bad.yaml:4:3: `model.skils`: unknown key",
+        ),
+        (
+            b"dataset: synthetic-1d\nseeds: 3\nseeds: 4\n",
+            "bad.yaml:3:1: `seeds`: is given twice",
+        ),
+        (
+            b"dataset: synthetic-1d\nseeds: 3\nsweep:\n  model.skills: [6, 1]\n",
+            "bad.yaml:4:21: `model.skills`: 1 is not allowed",
+        ),
+        (
+            b"dataset: synthetic-1d\nseeds: 0\n",
+            "bad.yaml:2:8: `seeds`: 0 is not allowed",
+        ),
+        (
+            b"dataset: synthetic-1d\nseeds: 3\ndescription: caf\xe9\n",
+            "bad.yaml:3:17: `(encoding)`",
+        ),
+    ];
+    for (text, want) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let spec = dir.path().join("bad.yaml");
+        fs::write(&spec, text).unwrap();
+        let results = dir.path().join("results");
+        let out = skid(&["run", spec.to_str().unwrap()], &results)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains(want), "want `{want}` in\n{err}");
+        assert!(
+            !results.exists() && !dir.path().join("scratch").exists(),
+            "nothing was created"
+        );
+    }
 }
 
 fn copy_tree(from: &Path, to: &Path) {

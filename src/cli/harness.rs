@@ -9,7 +9,10 @@ use anyhow::{bail, Context};
 
 use crate::harness::executor::Trainer;
 use crate::harness::rerun::{rerun, Tolerances, Verdict};
-use crate::harness::{hashes, load_plan, progress::label, run::run_plan, Layout, PlanOptions, SeedRange, Settings, Shard};
+use crate::harness::{
+    hashes, load_plan, progress::label, run::run_plan, Layout, PlanOptions, SeedRange, Settings,
+    Shard,
+};
 use crate::tables;
 
 #[derive(clap::Subcommand, Debug)]
@@ -85,7 +88,11 @@ pub struct VerifyArgs {
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub jobs: Option<u64>,
     /// Tolerances for results from another numeric platform.
-    #[arg(long, value_name = "FILE", default_value = "experiments/tolerances.yaml")]
+    #[arg(
+        long,
+        value_name = "FILE",
+        default_value = "experiments/tolerances/cross-platform.yaml"
+    )]
     pub tolerances: PathBuf,
     #[command(flatten)]
     pub place: Place,
@@ -108,11 +115,18 @@ fn layout(place: &Place) -> Layout {
 
 fn settings(jobs: Option<u64>) -> Settings {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    Settings { threads: jobs.map_or(cores, |j| j as usize), show_progress: std::io::stderr().is_terminal() }
+    Settings {
+        threads: jobs.map_or(cores, |j| j as usize),
+        show_progress: std::io::stderr().is_terminal(),
+    }
 }
 
 fn plan_options(select: &Selection, shard: Option<Shard>) -> PlanOptions {
-    PlanOptions { seeds: select.seeds, iterations: select.iterations, shard }
+    PlanOptions {
+        seeds: select.seeds,
+        iterations: select.iterations,
+        shard,
+    }
 }
 
 fn run_spec(a: &RunArgs) -> anyhow::Result<()> {
@@ -120,15 +134,39 @@ fn run_spec(a: &RunArgs) -> anyhow::Result<()> {
     let layout = layout(&a.place);
     let settings = settings(a.jobs);
     let shard = a.shard.map_or(String::new(), |s| format!(" (shard {s})"));
-    eprintln!("{}: {} jobs{shard} on {} workers into {}", plan.spec, plan.jobs.len(), settings.threads, layout.spec_dir(&plan.spec).display());
+    eprintln!(
+        "{}: {} jobs{shard} on {} workers into {}",
+        plan.spec,
+        plan.jobs.len(),
+        settings.threads,
+        layout.spec_dir(&plan.spec).display()
+    );
     let start = Instant::now();
-    let report = run_plan(&plan, &layout, &Trainer { checkpoint_every: a.checkpoint_every }, &settings)?;
-    eprintln!("{}: {} ran, {} already done, {} failed in {:.1} s", plan.spec, report.ran.len(), report.skipped.len(), report.failed.len(), start.elapsed().as_secs_f64());
+    let report = run_plan(
+        &plan,
+        &layout,
+        &Trainer {
+            checkpoint_every: a.checkpoint_every,
+        },
+        &settings,
+    )?;
+    eprintln!(
+        "{}: {} ran, {} already done, {} failed in {:.1} s",
+        plan.spec,
+        report.ran.len(),
+        report.skipped.len(),
+        report.failed.len(),
+        start.elapsed().as_secs_f64()
+    );
     if !report.failed.is_empty() {
         for (id, e) in &report.failed {
             eprintln!("  failed {id}: {e}");
         }
-        bail!("{} of {} jobs failed; rerun the same command to retry them (finished jobs are kept)", report.failed.len(), plan.jobs.len());
+        bail!(
+            "{} of {} jobs failed; rerun the same command to retry them (finished jobs are kept)",
+            report.failed.len(),
+            plan.jobs.len()
+        );
     }
     Ok(())
 }
@@ -139,9 +177,17 @@ fn collect(a: &CollectArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     if !a.from.is_empty() {
         let m = tables::merge_from(&plan, &layout, &a.from)?;
-        eprintln!("merged {} job(s) from {} folder(s)", m.copied.len(), a.from.len());
+        eprintln!(
+            "merged {} job(s) from {} folder(s)",
+            m.copied.len(),
+            a.from.len()
+        );
         for (id, from) in &m.conflicts {
-            eprintln!("  warning: job {id} differs in {}; kept the copy in {}", from.display(), layout.results.display());
+            eprintln!(
+                "  warning: job {id} differs in {}; kept the copy in {}",
+                from.display(),
+                layout.results.display()
+            );
         }
     }
     let tables = tables::collect(&plan, &layout)?;
@@ -153,48 +199,93 @@ fn collect(a: &CollectArgs) -> anyhow::Result<()> {
         tables.curves.height(),
         tables.missing.len(),
         start.elapsed().as_secs_f64(),
-        paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+        paths
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     Ok(())
 }
 
 fn verify(results: &Path) -> anyhow::Result<()> {
-    let v = hashes::verify(results).with_context(|| format!("verifying {}", results.join(hashes::SUMS_FILE).display()))?;
-    for (what, files) in [("CHANGED", &v.changed), ("MISSING", &v.missing), ("UNLISTED", &v.unlisted)] {
+    let v = hashes::verify(results)
+        .with_context(|| format!("verifying {}", results.join(hashes::SUMS_FILE).display()))?;
+    for (what, files) in [
+        ("CHANGED", &v.changed),
+        ("MISSING", &v.missing),
+        ("UNLISTED", &v.unlisted),
+    ] {
         for f in files {
             println!("{what:<9}{}", results.join(f).display());
         }
     }
     if v.passed() {
-        println!("{} files match {}", v.ok, results.join(hashes::SUMS_FILE).display());
+        println!(
+            "{} files match {}",
+            v.ok,
+            results.join(hashes::SUMS_FILE).display()
+        );
         Ok(())
     } else {
-        bail!("{} changed, {} missing, {} not listed in {} ({} ok)", v.changed.len(), v.missing.len(), v.unlisted.len(), results.join(hashes::SUMS_FILE).display(), v.ok)
+        bail!(
+            "{} changed, {} missing, {} not listed in {} ({} ok)",
+            v.changed.len(),
+            v.missing.len(),
+            v.unlisted.len(),
+            results.join(hashes::SUMS_FILE).display(),
+            v.ok
+        )
     }
 }
 
 fn verify_rerun(spec: &Path, a: &VerifyArgs) -> anyhow::Result<()> {
     let plan = load_plan(spec, &plan_options(&a.select, None))?;
     let tol = Tolerances::load(&a.tolerances)?;
-    let verdicts = rerun(&plan, &layout(&a.place), &Trainer { checkpoint_every: 0 }, &settings(a.jobs), &tol)?;
+    let verdicts = rerun(
+        &plan,
+        &layout(&a.place),
+        &Trainer {
+            checkpoint_every: 0,
+        },
+        &settings(a.jobs),
+        &tol,
+    )?;
     let mut failed = 0;
     for (job, verdict) in &verdicts {
         failed += usize::from(!verdict.passed());
         match verdict {
             Verdict::Identical => println!("IDENTICAL {}", label(job)),
-            Verdict::Defect { files } => println!("DEFECT    {}: same platform fingerprint but different: {}", label(job), files.join(", ")),
+            Verdict::Defect { files } => println!(
+                "DEFECT    {}: same platform fingerprint but different: {}",
+                label(job),
+                files.join(", ")
+            ),
             Verdict::Failed(e) => println!("FAILED    {}: {e}", label(job)),
-            Verdict::OtherPlatform { stored, here, diffs } => {
-                println!("PLATFORM  {}: different platform (stored {stored}, here {here})", label(job));
+            Verdict::OtherPlatform {
+                stored,
+                here,
+                diffs,
+            } => {
+                println!(
+                    "PLATFORM  {}: different platform (stored {stored}, here {here})",
+                    label(job)
+                );
                 for d in diffs {
                     let mark = if d.passed() { "pass" } else { "FAIL" };
-                    println!("          {mark} {:<40} max rel diff {:.3e} (tolerance {:.1e})", d.metric, d.max_rel, d.tolerance);
+                    println!(
+                        "          {mark} {:<40} max rel diff {:.3e} (tolerance {:.1e})",
+                        d.metric, d.max_rel, d.tolerance
+                    );
                 }
             }
         }
     }
     if failed > 0 {
-        bail!("{failed} of {} rerun jobs did not reproduce", verdicts.len());
+        bail!(
+            "{failed} of {} rerun jobs did not reproduce",
+            verdicts.len()
+        );
     }
     println!("{} jobs reproduced", verdicts.len());
     Ok(())

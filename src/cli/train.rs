@@ -66,10 +66,15 @@ pub fn run(args: TrainArgs) -> Result<()> {
         ProgressStyle::with_template("{bar:30} {pos}/{len} it  {per_sec}  ETA {eta}  {msg}")
             .expect("valid template"),
     );
+    let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let report = |p: Progress| {
         bar.set_position(p.iteration);
         if let Some(ll) = p.test_ll {
             bar.set_message(format!("test LL {ll:.1}"));
+            if !tty {
+                // No bar when logging to a file: one line per evaluation instead.
+                eprintln!("iteration {}/{}: test LL {ll:.1}", p.iteration, p.total);
+            }
         }
     };
     let opts = RunOptions {

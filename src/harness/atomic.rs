@@ -55,7 +55,10 @@ pub fn publish_dir(src: &Path, dst: &Path) -> io::Result<()> {
     }
     sync_dir(src)?;
     if dst.exists() {
-        return Err(io::Error::new(io::ErrorKind::AlreadyExists, format!("{} already exists", dst.display())));
+        return Err(io::Error::new(
+            io::ErrorKind::AlreadyExists,
+            format!("{} already exists", dst.display()),
+        ));
     }
     match fs::rename(src, dst) {
         Err(e) if e.kind() == io::ErrorKind::CrossesDevices => {
@@ -93,7 +96,10 @@ mod tests {
         write_atomic(&p, b"old").unwrap();
         write_atomic(&p, b"new").unwrap();
         assert_eq!(fs::read(&p).unwrap(), b"new");
-        let names: Vec<_> = fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let names: Vec<_> = fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(names, ["a.json"]);
     }
 
@@ -107,7 +113,11 @@ mod tests {
         fs::create_dir_all(blocked.join("x")).unwrap();
         assert!(write_atomic(&blocked, b"new").is_err());
         assert_eq!(fs::read(&p).unwrap(), b"old");
-        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 2, "the temporary file was removed");
+        assert_eq!(
+            fs::read_dir(dir.path()).unwrap().count(),
+            2,
+            "the temporary file was removed"
+        );
     }
 
     #[test]
@@ -119,6 +129,9 @@ mod tests {
         publish_dir(&src, &dst).unwrap();
         assert!(!src.exists() && dst.join("curve.csv").exists());
         fs::create_dir_all(&src).unwrap();
-        assert_eq!(publish_dir(&src, &dst).unwrap_err().kind(), io::ErrorKind::AlreadyExists);
+        assert_eq!(
+            publish_dir(&src, &dst).unwrap_err().kind(),
+            io::ErrorKind::AlreadyExists
+        );
     }
 }

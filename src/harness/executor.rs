@@ -12,7 +12,13 @@ pub trait Executor: Sync {
     /// Writes the final outputs into `out_dir`. If `checkpoint_dir` holds a
     /// checkpoint, resumes from it; the outputs must be byte-identical to a run
     /// that was never interrupted.
-    fn execute(&self, cfg: &RunConfig, out_dir: &Path, checkpoint_dir: &Path, progress: &(dyn Fn(Progress) + Sync)) -> anyhow::Result<()>;
+    fn execute(
+        &self,
+        cfg: &RunConfig,
+        out_dir: &Path,
+        checkpoint_dir: &Path,
+        progress: &(dyn Fn(Progress) + Sync),
+    ) -> anyhow::Result<()>;
 }
 
 /// The real trainer, checkpointing every `checkpoint_every` iterations.
@@ -22,7 +28,13 @@ pub struct Trainer {
 }
 
 impl Executor for Trainer {
-    fn execute(&self, cfg: &RunConfig, out_dir: &Path, checkpoint_dir: &Path, progress: &(dyn Fn(Progress) + Sync)) -> anyhow::Result<()> {
+    fn execute(
+        &self,
+        cfg: &RunConfig,
+        out_dir: &Path,
+        checkpoint_dir: &Path,
+        progress: &(dyn Fn(Progress) + Sync),
+    ) -> anyhow::Result<()> {
         let opts = crate::training::RunOptions {
             out_dir,
             checkpoint_dir: Some(checkpoint_dir),
@@ -72,11 +84,17 @@ pub mod fake {
     }
 
     fn step(state: &[u8], it: u64) -> Vec<u8> {
-        Sha256::new().chain_update(state).chain_update(it.to_le_bytes()).finalize().to_vec()
+        Sha256::new()
+            .chain_update(state)
+            .chain_update(it.to_le_bytes())
+            .finalize()
+            .to_vec()
     }
 
     fn unhex(s: &str) -> Vec<u8> {
-        (0..s.len() / 2).map(|i| u8::from_str_radix(&s[2 * i..2 * i + 2], 16).expect("hex")).collect()
+        (0..s.len() / 2)
+            .map(|i| u8::from_str_radix(&s[2 * i..2 * i + 2], 16).expect("hex"))
+            .collect()
     }
 
     fn score(state: &[u8]) -> f64 {
@@ -84,7 +102,13 @@ pub mod fake {
     }
 
     impl Executor for Fake {
-        fn execute(&self, cfg: &RunConfig, out: &Path, ckpt: &Path, progress: &(dyn Fn(Progress) + Sync)) -> anyhow::Result<()> {
+        fn execute(
+            &self,
+            cfg: &RunConfig,
+            out: &Path,
+            ckpt: &Path,
+            progress: &(dyn Fn(Progress) + Sync),
+        ) -> anyhow::Result<()> {
             self.calls.fetch_add(1, Ordering::SeqCst);
             let now = self.running.fetch_add(1, Ordering::SeqCst) + 1;
             self.max_running.fetch_max(now, Ordering::SeqCst);
@@ -97,14 +121,26 @@ pub mod fake {
     }
 
     impl Fake {
-        fn train(&self, cfg: &RunConfig, out: &Path, ckpt: &Path, progress: &(dyn Fn(Progress) + Sync)) -> anyhow::Result<()> {
+        fn train(
+            &self,
+            cfg: &RunConfig,
+            out: &Path,
+            ckpt: &Path,
+            progress: &(dyn Fn(Progress) + Sync),
+        ) -> anyhow::Result<()> {
             if cfg.model.skills == FAILING_SKILLS {
                 bail!("fake trainer: S = {FAILING_SKILLS} diverged at iteration 1");
             }
             let file = ckpt.join("fake.json");
             let mut c = match std::fs::read(&file) {
-                Ok(bytes) => serde_json::from_slice(&bytes).context("reading the fake checkpoint")?,
-                Err(_) => Checkpoint { iteration: 0, state: hex(&Sha256::digest(job_id(cfg))), curve: Vec::new() },
+                Ok(bytes) => {
+                    serde_json::from_slice(&bytes).context("reading the fake checkpoint")?
+                }
+                Err(_) => Checkpoint {
+                    iteration: 0,
+                    state: hex(&Sha256::digest(job_id(cfg))),
+                    curve: Vec::new(),
+                },
             };
             let mut state = unhex(&c.state);
             let t = &cfg.train;
@@ -121,7 +157,11 @@ pub mod fake {
                 if self.crash_at == Some(c.iteration) {
                     bail!("fake trainer: simulated crash at iteration {}", c.iteration);
                 }
-                progress(Progress { iteration: c.iteration, total: t.iterations, test_ll: c.curve.last().map(|r| r.1) });
+                progress(Progress {
+                    iteration: c.iteration,
+                    total: t.iterations,
+                    test_ll: c.curve.last().map(|r| r.1),
+                });
                 std::thread::sleep(self.delay);
             }
             write_outputs(out, &c.curve, &state)
@@ -134,16 +174,29 @@ pub mod fake {
             csv.push_str(&format!("{it},{},{v}\n", v * 0.5));
         }
         write_atomic(&out.join("curve.csv"), csv.as_bytes())?;
-        let best = curve.iter().copied().fold((0, f64::NEG_INFINITY), |b, r| if r.1 > b.1 { r } else { b });
+        let best =
+            curve
+                .iter()
+                .copied()
+                .fold((0, f64::NEG_INFINITY), |b, r| if r.1 > b.1 { r } else { b });
         let last = *curve.last().expect("the curve has the final iteration");
         let summary = serde_json::json!({
             "final": { "iteration": last.0, "test_ll": last.1, "missed_skills": state[2] % 3 },
             "best": { "iteration": best.0, "test_ll": best.1, "missed_skills": state[3] % 3 },
         });
-        write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+        write_atomic(
+            &out.join("summary.json"),
+            serde_json::to_string_pretty(&summary)?.as_bytes(),
+        )?;
         write_atomic(&out.join("params.safetensors"), state)?;
-        write_atomic(&out.join("segments.csv"), format!("trajectory,start,end\n0,0,{}\n", state[4]).as_bytes())?;
-        write_atomic(&out.join("library.csv"), format!("skill,start,end\n0,{},{}\n", state[5], state[6]).as_bytes())?;
+        write_atomic(
+            &out.join("segments.csv"),
+            format!("trajectory,start,end\n0,0,{}\n", state[4]).as_bytes(),
+        )?;
+        write_atomic(
+            &out.join("library.csv"),
+            format!("skill,start,end\n0,{},{}\n", state[5], state[6]).as_bytes(),
+        )?;
         Ok(())
     }
 }

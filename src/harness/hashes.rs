@@ -20,7 +20,10 @@ pub const SUMS_FILE: &str = "SHA256SUMS";
 
 /// True for the files SHA256SUMS covers: CSV and JSON.
 pub fn covered(path: &Path) -> bool {
-    matches!(path.extension().and_then(|e| e.to_str()), Some("csv" | "json"))
+    matches!(
+        path.extension().and_then(|e| e.to_str()),
+        Some("csv" | "json")
+    )
 }
 
 pub fn hash_file(path: &Path) -> io::Result<String> {
@@ -39,7 +42,10 @@ pub fn hash_file(path: &Path) -> io::Result<String> {
 /// `path` relative to `results`, with `/` separators, as SHA256SUMS names it.
 fn relative(results: &Path, path: &Path) -> String {
     let rel = path.strip_prefix(results).unwrap_or(path);
-    rel.components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/")
+    rel.components()
+        .map(|c| c.as_os_str().to_string_lossy())
+        .collect::<Vec<_>>()
+        .join("/")
 }
 
 /// The entries of `results/SHA256SUMS` (relative path → hex digest); empty if there is none.
@@ -51,7 +57,16 @@ pub fn read_sums(results: &Path) -> io::Result<BTreeMap<String, String>> {
     };
     let mut sums = BTreeMap::new();
     for (i, line) in text.lines().enumerate() {
-        let bad = || io::Error::new(io::ErrorKind::InvalidData, format!("{}: line {} is not `<sha256>  <path>`", results.join(SUMS_FILE).display(), i + 1));
+        let bad = || {
+            io::Error::new(
+                io::ErrorKind::InvalidData,
+                format!(
+                    "{}: line {} is not `<sha256>  <path>`",
+                    results.join(SUMS_FILE).display(),
+                    i + 1
+                ),
+            )
+        };
         let (digest, name) = line.split_once("  ").ok_or_else(bad)?;
         if digest.len() != 64 || !digest.bytes().all(|b| b.is_ascii_hexdigit()) {
             return Err(bad());
@@ -69,13 +84,18 @@ pub fn record(results: &Path, lock: &Path, files: &[PathBuf]) -> io::Result<()> 
     for f in files.iter().filter(|f| covered(f)) {
         sums.insert(relative(results, f), hash_file(f)?);
     }
-    let text: String = sums.iter().map(|(name, digest)| format!("{digest}  {name}\n")).collect();
+    let text: String = sums
+        .iter()
+        .map(|(name, digest)| format!("{digest}  {name}\n"))
+        .collect();
     write_atomic(&results.join(SUMS_FILE), text.as_bytes())
 }
 
 /// The CSV and JSON files of a folder, one level deep, sorted.
 pub fn covered_files(dir: &Path) -> io::Result<Vec<PathBuf>> {
-    let mut files: Vec<PathBuf> = fs::read_dir(dir)?.map(|e| e.map(|e| e.path())).collect::<io::Result<_>>()?;
+    let mut files: Vec<PathBuf> = fs::read_dir(dir)?
+        .map(|e| e.map(|e| e.path()))
+        .collect::<io::Result<_>>()?;
     files.retain(|p| p.is_file() && covered(p));
     files.sort();
     Ok(files)
@@ -113,7 +133,11 @@ pub fn verify(results: &Path) -> io::Result<Verification> {
     }
     let mut stored = Vec::new();
     walk(results, &mut stored)?;
-    v.unlisted = stored.iter().map(|p| relative(results, p)).filter(|n| !sums.contains_key(n)).collect();
+    v.unlisted = stored
+        .iter()
+        .map(|p| relative(results, p))
+        .filter(|n| !sums.contains_key(n))
+        .collect();
     v.unlisted.sort();
     Ok(v)
 }
@@ -148,7 +172,11 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let results = dir.path().join("results");
         fs::create_dir_all(results.join("smoke/abc")).unwrap();
-        fs::write(results.join("smoke/abc/curve.csv"), "iteration,test_ll\n1,-3.5\n").unwrap();
+        fs::write(
+            results.join("smoke/abc/curve.csv"),
+            "iteration,test_ll\n1,-3.5\n",
+        )
+        .unwrap();
         fs::write(results.join("smoke/abc/summary.json"), "{}").unwrap();
         fs::write(results.join("smoke/abc/job.yaml"), "id: abc\n").unwrap();
         let lock = dir.path().join("scratch/sums.lock");
@@ -158,19 +186,39 @@ mod tests {
     #[test]
     fn sums_are_in_sha256sum_format_and_verify_clean() {
         let (_d, results, lock) = setup();
-        record(&results, &lock, &covered_files(&results.join("smoke/abc")).unwrap()).unwrap();
+        record(
+            &results,
+            &lock,
+            &covered_files(&results.join("smoke/abc")).unwrap(),
+        )
+        .unwrap();
         let text = fs::read_to_string(results.join(SUMS_FILE)).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 2, "job.yaml is not covered: {text}");
         assert!(lines[0].ends_with("  smoke/abc/curve.csv") && lines[0].len() == 64 + 2 + 19);
-        assert_eq!(verify(&results).unwrap(), Verification { ok: 2, ..Default::default() });
+        assert_eq!(
+            verify(&results).unwrap(),
+            Verification {
+                ok: 2,
+                ..Default::default()
+            }
+        );
     }
 
     #[test]
     fn verify_names_a_tampered_a_missing_and_an_unlisted_file() {
         let (_d, results, lock) = setup();
-        record(&results, &lock, &covered_files(&results.join("smoke/abc")).unwrap()).unwrap();
-        fs::write(results.join("smoke/abc/curve.csv"), "iteration,test_ll\n1,-3.4\n").unwrap();
+        record(
+            &results,
+            &lock,
+            &covered_files(&results.join("smoke/abc")).unwrap(),
+        )
+        .unwrap();
+        fs::write(
+            results.join("smoke/abc/curve.csv"),
+            "iteration,test_ll\n1,-3.4\n",
+        )
+        .unwrap();
         fs::remove_file(results.join("smoke/abc/summary.json")).unwrap();
         fs::write(results.join("smoke/runs.csv"), "job_id\n").unwrap();
         fs::write(results.join("smoke/.runs.csv.1.0.tmp"), "partial").unwrap();
@@ -188,7 +236,10 @@ mod tests {
         fs::write(results.join("smoke/abc/curve.csv"), "tampered").unwrap();
         record(&results, &lock, &[results.join("smoke/abc/summary.json")]).unwrap();
         let v = verify(&results).unwrap();
-        assert_eq!((v.ok, v.changed.clone()), (1, vec!["smoke/abc/curve.csv".to_string()]));
+        assert_eq!(
+            (v.ok, v.changed.clone()),
+            (1, vec!["smoke/abc/curve.csv".to_string()])
+        );
     }
 
     #[test]
@@ -196,6 +247,9 @@ mod tests {
         let (_d, results, _lock) = setup();
         fs::write(results.join(SUMS_FILE), "deadbeef  smoke/abc/curve.csv\n").unwrap();
         let e = verify(&results).unwrap_err().to_string();
-        assert!(e.contains("SHA256SUMS: line 1 is not `<sha256>  <path>`"), "{e}");
+        assert!(
+            e.contains("SHA256SUMS: line 1 is not `<sha256>  <path>`"),
+            "{e}"
+        );
     }
 }

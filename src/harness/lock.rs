@@ -17,7 +17,11 @@ fn open(path: &Path) -> io::Result<File> {
     if let Some(dir) = path.parent() {
         fs::create_dir_all(dir)?;
     }
-    OpenOptions::new().create(true).truncate(false).write(true).open(path)
+    OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(path)
 }
 
 impl JobLock {
@@ -25,7 +29,10 @@ impl JobLock {
     pub fn try_acquire(path: &Path) -> io::Result<Option<JobLock>> {
         let file = open(path)?;
         match file.try_lock() {
-            Ok(()) => Ok(Some(JobLock { _file: file, path: path.to_path_buf() })),
+            Ok(()) => Ok(Some(JobLock {
+                _file: file,
+                path: path.to_path_buf(),
+            })),
             Err(TryLockError::WouldBlock) => Ok(None),
             Err(TryLockError::Error(e)) => Err(e),
         }
@@ -35,7 +42,10 @@ impl JobLock {
     pub fn acquire(path: &Path) -> io::Result<JobLock> {
         let file = open(path)?;
         file.lock()?;
-        Ok(JobLock { _file: file, path: path.to_path_buf() })
+        Ok(JobLock {
+            _file: file,
+            path: path.to_path_buf(),
+        })
     }
 
     /// Releases the lock and deletes its file. Only for a finished job: anyone
@@ -59,8 +69,12 @@ mod tests {
     /// `a_lock_held_by_another_process_is_seen_and_released_when_it_dies`.
     #[test]
     fn lock_child_process() {
-        let Ok(path) = std::env::var(CHILD_ENV) else { return };
-        let _lock = JobLock::try_acquire(Path::new(&path)).unwrap().expect("the child takes the free lock");
+        let Ok(path) = std::env::var(CHILD_ENV) else {
+            return;
+        };
+        let _lock = JobLock::try_acquire(Path::new(&path))
+            .unwrap()
+            .expect("the child takes the free lock");
         println!("locked");
         std::thread::sleep(Duration::from_secs(30));
     }
@@ -81,16 +95,27 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("locks").join("job.lock");
         let mut child = Command::new(std::env::current_exe().unwrap())
-            .args(["--exact", "harness::lock::tests::lock_child_process", "--nocapture", "--test-threads", "1"])
+            .args([
+                "--exact",
+                "harness::lock::tests::lock_child_process",
+                "--nocapture",
+                "--test-threads",
+                "1",
+            ])
             .env(CHILD_ENV, &path)
             .stdout(Stdio::piped())
             .spawn()
             .unwrap();
         wait_for_line(&mut child);
-        assert!(JobLock::try_acquire(&path).unwrap().is_none(), "the child's lock is visible here");
+        assert!(
+            JobLock::try_acquire(&path).unwrap().is_none(),
+            "the child's lock is visible here"
+        );
         child.kill().unwrap();
         child.wait().unwrap();
-        let lock = JobLock::try_acquire(&path).unwrap().expect("a killed holder frees the lock");
+        let lock = JobLock::try_acquire(&path)
+            .unwrap()
+            .expect("a killed holder frees the lock");
         lock.remove().unwrap();
         assert!(!path.exists());
     }

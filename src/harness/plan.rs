@@ -318,33 +318,68 @@ mod tests {
     const SWEEP: &str = "dataset: synthetic-1d\nseeds: 2\nsweep:\n  model.skills: [4, 6, 8]\n";
 
     fn plan(text: &str, opts: &PlanOptions) -> Plan {
-        Plan::new(&Spec::parse(Path::new("sw.yaml"), text.as_bytes()).unwrap(), opts).unwrap()
+        Plan::new(
+            &Spec::parse(Path::new("sw.yaml"), text.as_bytes()).unwrap(),
+            opts,
+        )
+        .unwrap()
     }
 
     #[test]
     fn a_sweep_expands_into_points_times_seeds_in_spec_order() {
         let p = plan(SWEEP, &PlanOptions::default());
-        let got: Vec<(usize, u64)> = p.jobs.iter().map(|j| (j.config.model.skills, j.seed_index)).collect();
+        let got: Vec<(usize, u64)> = p
+            .jobs
+            .iter()
+            .map(|j| (j.config.model.skills, j.seed_index))
+            .collect();
         assert_eq!(got, [(4, 0), (4, 1), (6, 0), (6, 1), (8, 0), (8, 1)]);
         let mut ids: Vec<&str> = p.jobs.iter().map(|j| j.id.as_str()).collect();
         ids.sort();
         ids.dedup();
         assert_eq!(ids.len(), 6);
-        assert!(p.jobs.iter().all(|j| j.id == job_id(&j.config) && j.id.len() == 64));
-        assert_eq!(p.jobs[2].point, vec![("model.skills".to_string(), J::from(6u64))]);
+        assert!(p
+            .jobs
+            .iter()
+            .all(|j| j.id == job_id(&j.config) && j.id.len() == 64));
+        assert_eq!(
+            p.jobs[2].point,
+            vec![("model.skills".to_string(), J::from(6u64))]
+        );
     }
 
     #[test]
     fn run_seeds_depend_only_on_spec_point_and_index() {
         let full = plan(SWEEP, &PlanOptions::default());
-        let one = plan(SWEEP, &PlanOptions { seeds: Some("1".parse().unwrap()), shard: Some("2/2".parse().unwrap()), ..Default::default() });
-        let same = full.jobs.iter().find(|j| j.id == one.jobs[0].id).expect("the shard's job is in the full plan");
-        assert_eq!((same.seed_index, same.config.train.seed), (1, one.jobs[0].config.train.seed));
+        let one = plan(
+            SWEEP,
+            &PlanOptions {
+                seeds: Some("1".parse().unwrap()),
+                shard: Some("2/2".parse().unwrap()),
+                ..Default::default()
+            },
+        );
+        let same = full
+            .jobs
+            .iter()
+            .find(|j| j.id == one.jobs[0].id)
+            .expect("the shard's job is in the full plan");
+        assert_eq!(
+            (same.seed_index, same.config.train.seed),
+            (1, one.jobs[0].config.train.seed)
+        );
         let seeds: Vec<u64> = full.jobs.iter().map(|j| j.config.train.seed).collect();
         assert!(seeds.iter().all(|&s| s < 1 << 53));
-        assert_ne!(seeds[0], seeds[2], "different sweep points get different seeds");
+        assert_ne!(
+            seeds[0], seeds[2],
+            "different sweep points get different seeds"
+        );
         assert_eq!(derive_seed("sw", &full.jobs[0].point, 0), seeds[0]);
-        assert_ne!(derive_seed("other", &full.jobs[0].point, 0), seeds[0], "the spec name enters the seed");
+        assert_ne!(
+            derive_seed("other", &full.jobs[0].point, 0),
+            seeds[0],
+            "the spec name enters the seed"
+        );
     }
 
     #[test]
@@ -352,7 +387,13 @@ mod tests {
         let full = plan(SWEEP, &PlanOptions::default());
         let mut union: Vec<String> = Vec::new();
         for i in 1..=4 {
-            let s = plan(SWEEP, &PlanOptions { shard: Some(Shard { index: i, count: 4 }), ..Default::default() });
+            let s = plan(
+                SWEEP,
+                &PlanOptions {
+                    shard: Some(Shard { index: i, count: 4 }),
+                    ..Default::default()
+                },
+            );
             assert!(s.jobs.iter().all(|j| !union.contains(&j.id)));
             union.extend(s.jobs.into_iter().map(|j| j.id));
         }
@@ -365,9 +406,18 @@ mod tests {
     #[test]
     fn an_iterations_override_shortens_schedules_and_changes_the_id() {
         let full = plan(SWEEP, &PlanOptions::default());
-        let quick = plan(SWEEP, &PlanOptions { iterations: Some(300), ..Default::default() });
+        let quick = plan(
+            SWEEP,
+            &PlanOptions {
+                iterations: Some(300),
+                ..Default::default()
+            },
+        );
         let (f, q) = (&full.jobs[0].config.train, &quick.jobs[0].config.train);
-        assert_eq!((q.iterations, q.c_d.iterations, q.temperature.iterations), (300, 300, 300));
+        assert_eq!(
+            (q.iterations, q.c_d.iterations, q.temperature.iterations),
+            (300, 300, 300)
+        );
         assert_eq!((f.seed, f.c_d.end), (q.seed, q.c_d.end));
         assert_ne!(full.jobs[0].id, quick.jobs[0].id);
     }
@@ -375,24 +425,51 @@ mod tests {
     #[test]
     fn a_seed_range_that_selects_nothing_is_an_error() {
         let spec = Spec::parse(Path::new("sw.yaml"), SWEEP.as_bytes()).unwrap();
-        let e = Plan::new(&spec, &PlanOptions { seeds: Some("5..9".parse().unwrap()), ..Default::default() }).unwrap_err();
-        assert!(e.to_string().contains("--seeds 5..9 selects none of the spec's seed indices [0, 1]"), "{e}");
+        let e = Plan::new(
+            &spec,
+            &PlanOptions {
+                seeds: Some("5..9".parse().unwrap()),
+                ..Default::default()
+            },
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("--seeds 5..9 selects none of the spec's seed indices [0, 1]"),
+            "{e}"
+        );
     }
 
     #[test]
     fn canonical_json_sorts_keys_at_every_depth() {
         let v = serde_json::json!({"b": {"z": 1, "a": [2.5, {"y": null, "x": "s"}]}, "a": true});
-        assert_eq!(canonical_json(&v), r#"{"a":true,"b":{"a":[2.5,{"x":"s","y":null}],"z":1}}"#);
+        assert_eq!(
+            canonical_json(&v),
+            r#"{"a":true,"b":{"a":[2.5,{"x":"s","y":null}],"z":1}}"#
+        );
     }
 
     #[test]
     fn seed_ranges_and_shards_parse_or_explain() {
-        assert_eq!("2..5".parse::<SeedRange>(), Ok(SeedRange { start: 2, end: 5 }));
+        assert_eq!(
+            "2..5".parse::<SeedRange>(),
+            Ok(SeedRange { start: 2, end: 5 })
+        );
         assert_eq!("7".parse::<SeedRange>(), Ok(SeedRange { start: 7, end: 8 }));
-        assert!("5..5".parse::<SeedRange>().unwrap_err().to_string().contains("A < B"));
+        assert!("5..5"
+            .parse::<SeedRange>()
+            .unwrap_err()
+            .to_string()
+            .contains("A < B"));
         assert_eq!("3/4".parse::<Shard>(), Ok(Shard { index: 3, count: 4 }));
         for bad in ["0/4", "5/4", "1", "a/b"] {
-            assert!(bad.parse::<Shard>().unwrap_err().to_string().contains("1 <= I <= N"), "{bad}");
+            assert!(
+                bad.parse::<Shard>()
+                    .unwrap_err()
+                    .to_string()
+                    .contains("1 <= I <= N"),
+                "{bad}"
+            );
         }
     }
 }

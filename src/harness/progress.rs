@@ -24,27 +24,53 @@ pub struct JobBar<'a> {
 
 /// A short, readable name of a job: id prefix, sweep point and seed index.
 pub fn label(job: &Job) -> String {
-    let point: Vec<String> = job.point.iter().map(|(p, v)| format!("{}={v}", p.rsplit('.').next().unwrap_or(p))).collect();
-    let point = if point.is_empty() { String::new() } else { format!(" {}", point.join(" ")) };
+    let point: Vec<String> = job
+        .point
+        .iter()
+        .map(|(p, v)| format!("{}={v}", p.rsplit('.').next().unwrap_or(p)))
+        .collect();
+    let point = if point.is_empty() {
+        String::new()
+    } else {
+        format!(" {}", point.join(" "))
+    };
     format!("{}{point} seed {}", &job.id[..8], job.seed_index)
 }
 
 impl Display {
     /// `iterations`: the iterations of all jobs this run may execute.
     pub fn new(iterations: u64, visible: bool) -> Self {
-        let target = if visible { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
+        let target = if visible {
+            ProgressDrawTarget::stderr()
+        } else {
+            ProgressDrawTarget::hidden()
+        };
         let multi = MultiProgress::with_draw_target(target);
         let overall = multi.add(ProgressBar::new(iterations));
-        overall.set_style(ProgressStyle::with_template("overall {bar:30} {percent:>3}% [{elapsed_precise} < {eta_precise}] {msg}").expect("valid template"));
+        overall.set_style(
+            ProgressStyle::with_template(
+                "overall {bar:30} {percent:>3}% [{elapsed_precise} < {eta_precise}] {msg}",
+            )
+            .expect("valid template"),
+        );
         overall.enable_steady_tick(Duration::from_millis(500));
         Self { multi, overall }
     }
 
     pub fn start(&self, job: &Job) -> JobBar<'_> {
-        let bar = self.multi.insert_before(&self.overall, ProgressBar::new(job.config.train.iterations));
-        bar.set_style(ProgressStyle::with_template("{prefix} {bar:20} {pos}/{len} {per_sec} ETA {eta} {msg}").expect("valid template"));
+        let bar = self
+            .multi
+            .insert_before(&self.overall, ProgressBar::new(job.config.train.iterations));
+        bar.set_style(
+            ProgressStyle::with_template("{prefix} {bar:20} {pos}/{len} {per_sec} ETA {eta} {msg}")
+                .expect("valid template"),
+        );
         bar.set_prefix(label(job));
-        JobBar { display: self, bar, last: AtomicU64::new(0) }
+        JobBar {
+            display: self,
+            bar,
+            last: AtomicU64::new(0),
+        }
     }
 
     /// Prints a line above the bars (or to stderr when they are hidden).
@@ -79,7 +105,11 @@ impl JobBar<'_> {
 
     /// Removes the bar; `left` iterations it did not report leave the overall total.
     pub fn done(self) {
-        let left = self.bar.length().unwrap_or(0).saturating_sub(self.last.load(Ordering::Relaxed));
+        let left = self
+            .bar
+            .length()
+            .unwrap_or(0)
+            .saturating_sub(self.last.load(Ordering::Relaxed));
         self.display.forget(left);
         self.bar.finish_and_clear();
         self.display.multi.remove(&self.bar);

@@ -42,7 +42,14 @@ impl JobRecord {
             id: job.id.clone(),
             spec: job.spec.clone(),
             seed_index: job.seed_index,
-            sweep: job.point.iter().map(|(path, value)| SweepValue { path: path.clone(), value: value.clone() }).collect(),
+            sweep: job
+                .point
+                .iter()
+                .map(|(path, value)| SweepValue {
+                    path: path.clone(),
+                    value: value.clone(),
+                })
+                .collect(),
             config: job.config.clone(),
             provenance: Provenance::detect(),
             wall_time_s,
@@ -52,12 +59,14 @@ impl JobRecord {
 
     pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
         let text = serde_saphyr::to_string(self).context("serialising job.yaml")?;
-        super::atomic::write_atomic(&dir.join(JOB_FILE), text.as_bytes()).with_context(|| format!("writing {}", dir.join(JOB_FILE).display()))
+        super::atomic::write_atomic(&dir.join(JOB_FILE), text.as_bytes())
+            .with_context(|| format!("writing {}", dir.join(JOB_FILE).display()))
     }
 
     pub fn read(dir: &Path) -> anyhow::Result<Self> {
         let path = dir.join(JOB_FILE);
-        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("reading {}", path.display()))?;
         serde_saphyr::from_str(&text).with_context(|| format!("parsing {}", path.display()))
     }
 }

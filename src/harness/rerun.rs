@@ -30,14 +30,19 @@ pub struct Tolerances {
 
 impl Tolerances {
     pub fn load(path: &Path) -> anyhow::Result<Self> {
-        let text = fs::read_to_string(path).with_context(|| format!("reading the tolerances {}", path.display()))?;
-        serde_saphyr::from_str(&text).with_context(|| format!("parsing the tolerances {}", path.display()))
+        let text = fs::read_to_string(path)
+            .with_context(|| format!("reading the tolerances {}", path.display()))?;
+        serde_saphyr::from_str(&text)
+            .with_context(|| format!("parsing the tolerances {}", path.display()))
     }
 
     /// The tolerance of `file:column`: its own entry, else `file:*`, else the default.
     pub fn of(&self, metric: &str) -> f64 {
         let file_wide = metric.split_once(':').map(|(f, _)| format!("{f}:*"));
-        let found = self.metrics.get(metric).or_else(|| file_wide.and_then(|f| self.metrics.get(&f)));
+        let found = self
+            .metrics
+            .get(metric)
+            .or_else(|| file_wide.and_then(|f| self.metrics.get(&f)));
         found.copied().unwrap_or(self.default)
     }
 }
@@ -63,7 +68,11 @@ pub enum Verdict {
     /// Same platform fingerprint, different files: a defect.
     Defect { files: Vec<String> },
     /// Another numeric platform: per-metric differences against tolerances.
-    OtherPlatform { stored: String, here: String, diffs: Vec<MetricDiff> },
+    OtherPlatform {
+        stored: String,
+        here: String,
+        diffs: Vec<MetricDiff>,
+    },
     /// The rerun itself failed.
     Failed(String),
 }
@@ -79,12 +88,37 @@ impl Verdict {
 }
 
 /// Reruns the stored jobs of `plan` (those not stored are skipped) and judges each.
-pub fn rerun(plan: &Plan, stored: &Layout, exec: &dyn Executor, settings: &Settings, tol: &Tolerances) -> anyhow::Result<Vec<(Job, Verdict)>> {
-    let jobs: Vec<Job> = plan.jobs.iter().filter(|j| stored.job_dir(j).exists()).cloned().collect();
-    anyhow::ensure!(!jobs.is_empty(), "none of the {} planned jobs of `{}` is stored in {}; nothing to rerun", plan.jobs.len(), plan.spec, stored.results.display());
+pub fn rerun(
+    plan: &Plan,
+    stored: &Layout,
+    exec: &dyn Executor,
+    settings: &Settings,
+    tol: &Tolerances,
+) -> anyhow::Result<Vec<(Job, Verdict)>> {
+    let jobs: Vec<Job> = plan
+        .jobs
+        .iter()
+        .filter(|j| stored.job_dir(j).exists())
+        .cloned()
+        .collect();
+    anyhow::ensure!(
+        !jobs.is_empty(),
+        "none of the {} planned jobs of `{}` is stored in {}; nothing to rerun",
+        plan.jobs.len(),
+        plan.spec,
+        stored.results.display()
+    );
     let tmp = TempDir::new()?;
     let fresh = Layout::new(&tmp.0.join("results"), Some(&tmp.0.join("scratch")));
-    let report = run_plan(&Plan { spec: plan.spec.clone(), jobs: jobs.clone() }, &fresh, exec, settings)?;
+    let report = run_plan(
+        &Plan {
+            spec: plan.spec.clone(),
+            jobs: jobs.clone(),
+        },
+        &fresh,
+        exec,
+        settings,
+    )?;
     let here = Platform::detect().fingerprint();
     let mut verdicts = Vec::new();
     for job in jobs {
@@ -108,15 +142,28 @@ fn judge(stored: &Path, fresh: &Path, here: &str, tol: &Tolerances) -> anyhow::R
     }
     let mut diffs = Vec::new();
     for name in &differing {
-        diffs.extend(metric_diffs(name, &stored.join(name), &fresh.join(name), tol)?);
+        diffs.extend(metric_diffs(
+            name,
+            &stored.join(name),
+            &fresh.join(name),
+            tol,
+        )?);
     }
-    Ok(Verdict::OtherPlatform { stored: stored_fp, here: here.to_string(), diffs })
+    Ok(Verdict::OtherPlatform {
+        stored: stored_fp,
+        here: here.to_string(),
+        diffs,
+    })
 }
 
 /// Output files (all but job.yaml) that are missing on one side or differ in a byte.
 fn differing_files(a: &Path, b: &Path) -> anyhow::Result<Vec<String>> {
     let names = |d: &Path| -> anyhow::Result<Vec<String>> {
-        let mut v: Vec<String> = fs::read_dir(d)?.flatten().map(|e| e.file_name().to_string_lossy().into_owned()).filter(|n| n != JOB_FILE).collect();
+        let mut v: Vec<String> = fs::read_dir(d)?
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n != JOB_FILE)
+            .collect();
         v.sort();
         Ok(v)
     };
@@ -124,7 +171,27 @@ fn differing_files(a: &Path, b: &Path) -> anyhow::Result<Vec<String>> {
     all.extend(names(b)?);
     all.sort();
     all.dedup();
-    Ok(all.into_iter().filter(|n| fs::read(a.join(n)).ok() != fs::read(b.join(n)).ok()).collect())
+    Ok(all
+        .into_iter()
+        .filter(|n| !same_content(&a.join(n), &b.join(n)))
+        .collect())
+}
+
+/// Byte equality, except that a JSON file's top-level `provenance` (the git
+/// commit and CPU that produced it) is not part of the result.
+fn same_content(a: &Path, b: &Path) -> bool {
+    let (Ok(x), Ok(y)) = (fs::read(a), fs::read(b)) else {
+        return false;
+    };
+    if x == y {
+        return true;
+    }
+    let strip = |bytes: &[u8]| -> Option<serde_json::Value> {
+        let mut v: serde_json::Value = serde_json::from_slice(bytes).ok()?;
+        v.as_object_mut()?.remove("provenance");
+        Some(v)
+    };
+    a.extension().is_some_and(|e| e == "json") && strip(&x).is_some_and(|v| Some(v) == strip(&y))
 }
 
 /// |a − b| / max(|a|, |b|); 0 for two equal values (zeros and NaNs included).
@@ -143,23 +210,48 @@ pub fn relative_difference(a: f64, b: f64) -> f64 {
 
 /// Per numeric column (CSV) or leaf (JSON) of one file, the largest relative difference.
 /// A file that is neither, or whose shape changed, counts as one infinitely different metric.
-fn metric_diffs(name: &str, stored: &Path, fresh: &Path, tol: &Tolerances) -> anyhow::Result<Vec<MetricDiff>> {
+fn metric_diffs(
+    name: &str,
+    stored: &Path,
+    fresh: &Path,
+    tol: &Tolerances,
+) -> anyhow::Result<Vec<MetricDiff>> {
     let values = match Path::new(name).extension().and_then(|e| e.to_str()) {
-        Some("csv") => csv_values(stored).and_then(|a| Ok((a, csv_values(fresh)?))).ok(),
-        Some("json") => json_values(stored).and_then(|a| Ok((a, json_values(fresh)?))).ok(),
+        Some("csv") => csv_values(stored)
+            .and_then(|a| Ok((a, csv_values(fresh)?)))
+            .ok(),
+        Some("json") => json_values(stored)
+            .and_then(|a| Ok((a, json_values(fresh)?)))
+            .ok(),
         _ => None,
     };
-    let whole = |m: String| vec![MetricDiff { tolerance: tol.of(&m), metric: m, max_rel: f64::INFINITY }];
-    let Some((a, b)) = values else { return Ok(whole(name.to_string())) };
+    let whole = |m: String| {
+        vec![MetricDiff {
+            tolerance: tol.of(&m),
+            metric: m,
+            max_rel: f64::INFINITY,
+        }]
+    };
+    let Some((a, b)) = values else {
+        return Ok(whole(name.to_string()));
+    };
     let mut out = Vec::new();
     for (key, va) in &a {
         let metric = format!("{name}:{key}");
         let max_rel = match b.get(key) {
-            Some(vb) if vb.len() == va.len() => va.iter().zip(vb).map(|(x, y)| relative_difference(*x, *y)).fold(0.0, f64::max),
+            Some(vb) if vb.len() == va.len() => va
+                .iter()
+                .zip(vb)
+                .map(|(x, y)| relative_difference(*x, *y))
+                .fold(0.0, f64::max),
             _ => f64::INFINITY,
         };
         if max_rel > 0.0 {
-            out.push(MetricDiff { tolerance: tol.of(&metric), metric, max_rel });
+            out.push(MetricDiff {
+                tolerance: tol.of(&metric),
+                metric,
+                max_rel,
+            });
         }
     }
     if out.is_empty() {
@@ -174,10 +266,13 @@ fn csv_values(path: &Path) -> anyhow::Result<BTreeMap<String, Vec<f64>>> {
     let text = fs::read_to_string(path)?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
-    let mut cols: BTreeMap<String, Vec<f64>> = header.iter().map(|h| (h.to_string(), Vec::new())).collect();
+    let mut cols: BTreeMap<String, Vec<f64>> =
+        header.iter().map(|h| (h.to_string(), Vec::new())).collect();
     for line in lines {
         for (h, cell) in header.iter().zip(line.split(',')) {
-            cols.get_mut(*h).expect("a header column").push(cell.trim().parse().unwrap_or(f64::NAN));
+            cols.get_mut(*h)
+                .expect("a header column")
+                .push(cell.trim().parse().unwrap_or(f64::NAN));
         }
     }
     Ok(cols)
@@ -188,7 +283,10 @@ fn json_values(path: &Path) -> anyhow::Result<BTreeMap<String, Vec<f64>>> {
     let v: serde_json::Value = serde_json::from_slice(&fs::read(path)?)?;
     let mut leaves = Vec::new();
     crate::tables::flatten_json(&v, &mut leaves);
-    Ok(leaves.into_iter().filter_map(|(k, v)| v.as_f64().map(|x| (k, vec![x]))).collect())
+    Ok(leaves
+        .into_iter()
+        .filter_map(|(k, v)| v.as_f64().map(|x| (k, vec![x])))
+        .collect())
 }
 
 /// A temporary folder removed on drop.
@@ -196,7 +294,9 @@ struct TempDir(PathBuf);
 
 impl TempDir {
     fn new() -> anyhow::Result<Self> {
-        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.subsec_nanos());
         let dir = std::env::temp_dir().join(format!("skid-rerun-{}-{nanos}", std::process::id()));
         fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
         Ok(Self(dir))
@@ -219,11 +319,21 @@ mod tests {
 
     fn setup() -> (tempfile::TempDir, Plan, Layout, Settings, Tolerances) {
         let dir = tempfile::tempdir().unwrap();
-        let plan = Plan::new(&Spec::parse(Path::new("re.yaml"), SPEC.as_bytes()).unwrap(), &PlanOptions::default()).unwrap();
+        let plan = Plan::new(
+            &Spec::parse(Path::new("re.yaml"), SPEC.as_bytes()).unwrap(),
+            &PlanOptions::default(),
+        )
+        .unwrap();
         let layout = Layout::new(&dir.path().join("results"), None);
-        let settings = Settings { threads: 2, show_progress: false };
+        let settings = Settings {
+            threads: 2,
+            show_progress: false,
+        };
         run_plan(&plan, &layout, &Fake::default(), &settings).unwrap();
-        let tol = Tolerances { default: 0.0, metrics: [("curve.csv:test_ll".to_string(), 0.5)].into() };
+        let tol = Tolerances {
+            default: 0.0,
+            metrics: [("curve.csv:test_ll".to_string(), 0.5)].into(),
+        };
         (dir, plan, layout, settings, tol)
     }
 
@@ -252,7 +362,12 @@ mod tests {
         let (_d, plan, layout, settings, tol) = setup();
         nudge_curve(&layout.job_dir(&plan.jobs[0]));
         let v = rerun(&plan, &layout, &Fake::default(), &settings, &tol).unwrap();
-        assert_eq!(v[0].1, Verdict::Defect { files: vec!["curve.csv".into()] });
+        assert_eq!(
+            v[0].1,
+            Verdict::Defect {
+                files: vec!["curve.csv".into()]
+            }
+        );
         assert!(!v[0].1.passed() && v[1].1 == Verdict::Identical);
     }
 
@@ -265,20 +380,62 @@ mod tests {
         rec.provenance.fingerprint = "0000000000000000".into();
         rec.write(&dir).unwrap();
         let v = rerun(&plan, &layout, &Fake::default(), &settings, &tol).unwrap();
-        let Verdict::OtherPlatform { stored, diffs, .. } = &v[0].1 else { panic!("{:?}", v[0].1) };
+        let Verdict::OtherPlatform { stored, diffs, .. } = &v[0].1 else {
+            panic!("{:?}", v[0].1)
+        };
         assert_eq!(stored, "0000000000000000");
         assert_eq!(diffs.len(), 1, "{diffs:?}");
-        assert_eq!((diffs[0].metric.as_str(), diffs[0].tolerance), ("curve.csv:test_ll", 0.5));
+        assert_eq!(
+            (diffs[0].metric.as_str(), diffs[0].tolerance),
+            ("curve.csv:test_ll", 0.5)
+        );
         assert!(diffs[0].max_rel > 0.0 && diffs[0].max_rel.is_finite());
-        let strict = Tolerances { default: 0.0, metrics: BTreeMap::new() };
+        let strict = Tolerances {
+            default: 0.0,
+            metrics: BTreeMap::new(),
+        };
         let v = rerun(&plan, &layout, &Fake::default(), &settings, &strict).unwrap();
         assert!(!v[0].1.passed());
     }
 
     #[test]
+    fn the_provenance_of_a_json_file_is_not_part_of_its_result() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b, c) = (
+            dir.path().join("a.json"),
+            dir.path().join("b.json"),
+            dir.path().join("c.json"),
+        );
+        fs::write(
+            &a,
+            r#"{"best": {"test_ll": 1.5}, "provenance": {"git_commit": "abc"}}"#,
+        )
+        .unwrap();
+        fs::write(
+            &b,
+            r#"{"best": {"test_ll": 1.5}, "provenance": {"git_commit": "def"}}"#,
+        )
+        .unwrap();
+        fs::write(
+            &c,
+            r#"{"best": {"test_ll": 1.25}, "provenance": {"git_commit": "abc"}}"#,
+        )
+        .unwrap();
+        assert!(same_content(&a, &b));
+        assert!(!same_content(&a, &c));
+    }
+
+    #[test]
     fn tolerances_fall_back_from_metric_to_file_to_default() {
         let t: Tolerances = serde_saphyr::from_str("default: 0.1\nmetrics:\n  curve.csv:test_ll: 0.2\n  segments.csv:*: 0.3\n  params.safetensors: .inf\n").unwrap();
-        assert_eq!((t.of("curve.csv:test_ll"), t.of("curve.csv:kl_d"), t.of("segments.csv:x")), (0.2, 0.1, 0.3));
+        assert_eq!(
+            (
+                t.of("curve.csv:test_ll"),
+                t.of("curve.csv:kl_d"),
+                t.of("segments.csv:x")
+            ),
+            (0.2, 0.1, 0.3)
+        );
         assert_eq!(t.of("params.safetensors"), f64::INFINITY);
     }
 

@@ -33,11 +33,19 @@ impl Layout {
     /// The default scratch folder is `scratch/<results name>` beside `results`.
     pub fn new(results: &Path, scratch: Option<&Path>) -> Self {
         let scratch = scratch.map(Path::to_path_buf).unwrap_or_else(|| {
-            let parent = results.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-            let name = results.file_name().map_or("results".into(), |n| n.to_string_lossy().into_owned());
+            let parent = results
+                .parent()
+                .filter(|p| !p.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            let name = results
+                .file_name()
+                .map_or("results".into(), |n| n.to_string_lossy().into_owned());
             parent.join("scratch").join(name)
         });
-        Self { results: results.to_path_buf(), scratch }
+        Self {
+            results: results.to_path_buf(),
+            scratch,
+        }
     }
 
     pub fn spec_dir(&self, spec: &str) -> PathBuf {
@@ -85,21 +93,49 @@ enum Outcome {
 
 /// Runs every unfinished job of `plan`. Fails only if the pool cannot start;
 /// a failed job is reported in [`Report::failed`] and the others go on.
-pub fn run_plan(plan: &Plan, layout: &Layout, exec: &dyn Executor, settings: &Settings) -> anyhow::Result<Report> {
-    fs::create_dir_all(layout.spec_dir(&plan.spec)).with_context(|| format!("creating {}", layout.spec_dir(&plan.spec).display()))?;
-    let todo: u64 = plan.jobs.iter().filter(|j| !layout.job_dir(j).exists()).map(|j| j.config.train.iterations).sum();
+pub fn run_plan(
+    plan: &Plan,
+    layout: &Layout,
+    exec: &dyn Executor,
+    settings: &Settings,
+) -> anyhow::Result<Report> {
+    fs::create_dir_all(layout.spec_dir(&plan.spec))
+        .with_context(|| format!("creating {}", layout.spec_dir(&plan.spec).display()))?;
+    let todo: u64 = plan
+        .jobs
+        .iter()
+        .filter(|j| !layout.job_dir(j).exists())
+        .map(|j| j.config.train.iterations)
+        .sum();
     let display = Display::new(todo, settings.show_progress);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(settings.threads.max(1)).build().context("starting the worker pool")?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(settings.threads.max(1))
+        .build()
+        .context("starting the worker pool")?;
     let all: Vec<&Job> = plan.jobs.iter().collect();
     let first = on_workers(&pool, &all, |j| attempt(j, layout, exec, &display, false));
-    let busy: Vec<&Job> = plan.jobs.iter().zip(&first).filter(|(_, o)| matches!(o, Outcome::Busy)).map(|(j, _)| j).collect();
+    let busy: Vec<&Job> = plan
+        .jobs
+        .iter()
+        .zip(&first)
+        .filter(|(_, o)| matches!(o, Outcome::Busy))
+        .map(|(j, _)| j)
+        .collect();
     if !busy.is_empty() {
-        display.println(&format!("waiting for {} job(s) running in another process", busy.len()));
+        display.println(&format!(
+            "waiting for {} job(s) running in another process",
+            busy.len()
+        ));
     }
     let second = on_workers(&pool, &busy, |j| attempt(j, layout, exec, &display, true));
     display.finish();
     let mut report = Report::default();
-    let outcomes = plan.jobs.iter().zip(first).filter(|(_, o)| !matches!(o, Outcome::Busy)).chain(busy.into_iter().zip(second));
+    let outcomes = plan
+        .jobs
+        .iter()
+        .zip(first)
+        .filter(|(_, o)| !matches!(o, Outcome::Busy))
+        .chain(busy.into_iter().zip(second));
     for (job, outcome) in outcomes {
         match outcome {
             Outcome::Ran => report.ran.push(job.id.clone()),
@@ -116,7 +152,11 @@ pub fn run_plan(plan: &Plan, layout: &Layout, exec: &dyn Executor, settings: &Se
 /// for rayon to steal, so a worker waiting on the trainer's own 1-thread pool
 /// (`ThreadPool::install` from inside a pool steals work while it waits) can
 /// never start a second job: at most N jobs run at once.
-fn on_workers<F: Fn(&Job) -> Outcome + Sync>(pool: &rayon::ThreadPool, jobs: &[&Job], f: F) -> Vec<Outcome> {
+fn on_workers<F: Fn(&Job) -> Outcome + Sync>(
+    pool: &rayon::ThreadPool,
+    jobs: &[&Job],
+    f: F,
+) -> Vec<Outcome> {
     let next = AtomicUsize::new(0);
     let slots: Vec<Mutex<Option<Outcome>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
     pool.broadcast(|_| loop {
@@ -125,17 +165,34 @@ fn on_workers<F: Fn(&Job) -> Outcome + Sync>(pool: &rayon::ThreadPool, jobs: &[&
         let outcome = f(job);
         *slots[i].lock().expect("no worker panicked holding a slot") = Some(outcome);
     });
-    slots.into_iter().map(|s| s.into_inner().expect("no worker panicked").expect("every job was taken")).collect()
+    slots
+        .into_iter()
+        .map(|s| {
+            s.into_inner()
+                .expect("no worker panicked")
+                .expect("every job was taken")
+        })
+        .collect()
 }
 
-fn attempt(job: &Job, layout: &Layout, exec: &dyn Executor, display: &Display, wait: bool) -> Outcome {
+fn attempt(
+    job: &Job,
+    layout: &Layout,
+    exec: &dyn Executor,
+    display: &Display,
+    wait: bool,
+) -> Outcome {
     let done = layout.job_dir(job);
     let iterations = job.config.train.iterations;
     if done.exists() {
         return Outcome::Skipped;
     }
     let lock_path = layout.work_dir(job).join("lock");
-    let lock = match if wait { JobLock::acquire(&lock_path).map(Some) } else { JobLock::try_acquire(&lock_path) } {
+    let lock = match if wait {
+        JobLock::acquire(&lock_path).map(Some)
+    } else {
+        JobLock::try_acquire(&lock_path)
+    } {
         Ok(Some(l)) => l,
         Ok(None) => return Outcome::Busy,
         Err(e) => return Outcome::Failed(format!("cannot lock {}: {e}", lock_path.display())),
@@ -148,7 +205,11 @@ fn attempt(job: &Job, layout: &Layout, exec: &dyn Executor, display: &Display, w
     let start = Instant::now();
     match execute(job, layout, exec, display, lock) {
         Ok(()) => {
-            display.println(&format!("done    {} in {:.1} s", label(job), start.elapsed().as_secs_f64()));
+            display.println(&format!(
+                "done    {} in {:.1} s",
+                label(job),
+                start.elapsed().as_secs_f64()
+            ));
             Outcome::Ran
         }
         Err(e) => {
@@ -160,7 +221,13 @@ fn attempt(job: &Job, layout: &Layout, exec: &dyn Executor, display: &Display, w
 }
 
 /// Trains one job in its scratch folder, then publishes it in one rename.
-fn execute(job: &Job, layout: &Layout, exec: &dyn Executor, display: &Display, lock: JobLock) -> anyhow::Result<()> {
+fn execute(
+    job: &Job,
+    layout: &Layout,
+    exec: &dyn Executor,
+    display: &Display,
+    lock: JobLock,
+) -> anyhow::Result<()> {
     let work = layout.work_dir(job);
     let (out, ckpt) = (work.join("out"), work.join("ckpt"));
     // Outputs are written only at the end, so a leftover `out` is from a killed run: start it afresh.
@@ -177,10 +244,18 @@ fn execute(job: &Job, layout: &Layout, exec: &dyn Executor, display: &Display, l
     result.with_context(|| format!("training job {}", job.id))?;
     JobRecord::new(job, start.elapsed().as_secs_f64(), resumed).write(&out)?;
     let done = layout.job_dir(job);
-    publish_dir(&out, &done).with_context(|| format!("moving {} to {}", out.display(), done.display()))?;
-    hashes::record(&layout.results, &layout.sums_lock(), &hashes::covered_files(&done)?).context("updating SHA256SUMS")?;
-    lock.remove().with_context(|| format!("removing the lock of {}", job.id))?;
-    fs::remove_dir_all(&work).with_context(|| format!("removing the checkpoints in {}", work.display()))
+    publish_dir(&out, &done)
+        .with_context(|| format!("moving {} to {}", out.display(), done.display()))?;
+    hashes::record(
+        &layout.results,
+        &layout.sums_lock(),
+        &hashes::covered_files(&done)?,
+    )
+    .context("updating SHA256SUMS")?;
+    lock.remove()
+        .with_context(|| format!("removing the lock of {}", job.id))?;
+    fs::remove_dir_all(&work)
+        .with_context(|| format!("removing the checkpoints in {}", work.display()))
 }
 
 #[cfg(test)]

@@ -21,10 +21,15 @@ pub struct MergeReport {
 }
 
 /// Copies the plan's finished jobs from each of `sources` into `layout.results`.
-pub fn merge_from(plan: &Plan, layout: &Layout, sources: &[PathBuf]) -> anyhow::Result<MergeReport> {
+pub fn merge_from(
+    plan: &Plan,
+    layout: &Layout,
+    sources: &[PathBuf],
+) -> anyhow::Result<MergeReport> {
     let mut report = MergeReport::default();
     for source in sources {
-        let sums = hashes::read_sums(source).with_context(|| format!("reading the SHA256SUMS of {}", source.display()))?;
+        let sums = hashes::read_sums(source)
+            .with_context(|| format!("reading the SHA256SUMS of {}", source.display()))?;
         for job in &plan.jobs {
             let from = source.join(&job.spec).join(&job.id);
             if !from.is_dir() {
@@ -41,8 +46,13 @@ pub fn merge_from(plan: &Plan, layout: &Layout, sources: &[PathBuf]) -> anyhow::
             fs::create_dir_all(layout.spec_dir(&job.spec))?;
             let staging = temp_sibling(&to);
             copy_dir(&from, &staging).with_context(|| format!("copying {}", from.display()))?;
-            fs::rename(&staging, &to).with_context(|| format!("moving {} into place", to.display()))?;
-            hashes::record(&layout.results, &layout.sums_lock(), &hashes::covered_files(&to)?)?;
+            fs::rename(&staging, &to)
+                .with_context(|| format!("moving {} into place", to.display()))?;
+            hashes::record(
+                &layout.results,
+                &layout.sums_lock(),
+                &hashes::covered_files(&to)?,
+            )?;
             report.copied.push(job.id.clone());
         }
     }
@@ -50,13 +60,30 @@ pub fn merge_from(plan: &Plan, layout: &Layout, sources: &[PathBuf]) -> anyhow::
 }
 
 /// A job folder to merge must match its own folder's SHA256SUMS.
-fn check_against(source: &Path, job_dir: &Path, sums: &std::collections::BTreeMap<String, String>) -> anyhow::Result<()> {
+fn check_against(
+    source: &Path,
+    job_dir: &Path,
+    sums: &std::collections::BTreeMap<String, String>,
+) -> anyhow::Result<()> {
     for f in hashes::covered_files(job_dir)? {
-        let name = f.strip_prefix(source).unwrap_or(&f).components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/");
+        let name = f
+            .strip_prefix(source)
+            .unwrap_or(&f)
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy())
+            .collect::<Vec<_>>()
+            .join("/");
         match sums.get(&name) {
             Some(d) if *d == hashes::hash_file(&f)? => {}
-            Some(_) => bail!("{} differs from its SHA256SUMS; not merging it", f.display()),
-            None => bail!("{} is not listed in {}; not merging it", f.display(), source.join(hashes::SUMS_FILE).display()),
+            Some(_) => bail!(
+                "{} differs from its SHA256SUMS; not merging it",
+                f.display()
+            ),
+            None => bail!(
+                "{} is not listed in {}; not merging it",
+                f.display(),
+                source.join(hashes::SUMS_FILE).display()
+            ),
         }
     }
     Ok(())
@@ -64,7 +91,11 @@ fn check_against(source: &Path, job_dir: &Path, sums: &std::collections::BTreeMa
 
 fn differs(a: &Path, b: &Path) -> anyhow::Result<bool> {
     let (fa, fb) = (hashes::covered_files(a)?, hashes::covered_files(b)?);
-    let names = |v: &[PathBuf]| v.iter().map(|p| p.file_name().map(|n| n.to_os_string())).collect::<Vec<_>>();
+    let names = |v: &[PathBuf]| {
+        v.iter()
+            .map(|p| p.file_name().map(|n| n.to_os_string()))
+            .collect::<Vec<_>>()
+    };
     if names(&fa) != names(&fb) {
         return Ok(true);
     }

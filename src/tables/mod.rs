@@ -46,18 +46,33 @@ pub struct Tables {
 
 /// The columns that identify a job, with this job's values.
 fn job_keys(job: &Job) -> Vec<(String, J)> {
-    let mut keys = vec![("job_id".to_string(), J::from(job.id.clone())), ("seed_index".into(), J::from(job.seed_index)), ("seed".into(), J::from(job.config.train.seed))];
+    let mut keys = vec![
+        ("job_id".to_string(), J::from(job.id.clone())),
+        ("seed_index".into(), J::from(job.seed_index)),
+        ("seed".into(), J::from(job.config.train.seed)),
+    ];
     keys.extend(job.point.iter().cloned());
     keys
 }
 
 /// Reads the finished jobs of `plan` from `results` into the two tables.
 pub fn collect(plan: &Plan, layout: &Layout) -> anyhow::Result<Tables> {
-    let (done, missing): (Vec<&Job>, Vec<&Job>) = plan.jobs.iter().partition(|j| layout.job_dir(j).exists());
+    let (done, missing): (Vec<&Job>, Vec<&Job>) =
+        plan.jobs.iter().partition(|j| layout.job_dir(j).exists());
     if done.is_empty() {
-        bail!("no finished job of `{}` in {}: run `skid run` first ({} planned)", plan.spec, layout.spec_dir(&plan.spec).display(), plan.jobs.len());
+        bail!(
+            "no finished job of `{}` in {}: run `skid run` first ({} planned)",
+            plan.spec,
+            layout.spec_dir(&plan.spec).display(),
+            plan.jobs.len()
+        );
     }
-    let sort_keys: Vec<String> = plan.jobs[0].point.iter().map(|(p, _)| p.clone()).chain(["seed_index".to_string()]).collect();
+    let sort_keys: Vec<String> = plan.jobs[0]
+        .point
+        .iter()
+        .map(|(p, _)| p.clone())
+        .chain(["seed_index".to_string()])
+        .collect();
     let runs = sorted(runs_table(&done, layout)?, &sort_keys)?;
     let mut curve_keys = sort_keys.clone();
     let curves = curves_table(&done, layout)?;
@@ -65,7 +80,11 @@ pub fn collect(plan: &Plan, layout: &Layout) -> anyhow::Result<Tables> {
         curve_keys.push("iteration".into());
     }
     let curves = sorted(curves, &curve_keys)?;
-    Ok(Tables { runs, curves, missing: missing.iter().map(|j| j.id.clone()).collect() })
+    Ok(Tables {
+        runs,
+        curves,
+        missing: missing.iter().map(|j| j.id.clone()).collect(),
+    })
 }
 
 fn sorted(df: DataFrame, by: &[String]) -> PolarsResult<DataFrame> {
@@ -74,7 +93,11 @@ fn sorted(df: DataFrame, by: &[String]) -> PolarsResult<DataFrame> {
 
 /// Builds a frame from named JSON value columns (one value per row).
 fn frame(names: &[String], values: Vec<Vec<Option<J>>>, height: usize) -> PolarsResult<DataFrame> {
-    let columns = names.iter().zip(values).map(|(n, v)| json_column(n, &v)).collect::<PolarsResult<Vec<_>>>()?;
+    let columns = names
+        .iter()
+        .zip(values)
+        .map(|(n, v)| json_column(n, &v))
+        .collect::<PolarsResult<Vec<_>>>()?;
     DataFrame::new(height, columns)
 }
 
@@ -82,8 +105,10 @@ fn runs_table(jobs: &[&Job], layout: &Layout) -> anyhow::Result<DataFrame> {
     let mut rows: Vec<Vec<(String, J)>> = Vec::new();
     for job in jobs {
         let path = layout.job_dir(job).join("summary.json");
-        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-        let summary: J = serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("reading {}", path.display()))?;
+        let summary: J =
+            serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
         let mut row = job_keys(job);
         flatten("", &summary, &mut row);
         rows.push(row);
@@ -94,7 +119,14 @@ fn runs_table(jobs: &[&Job], layout: &Layout) -> anyhow::Result<DataFrame> {
             names.push(name.clone());
         }
     }
-    let values = names.iter().map(|n| rows.iter().map(|r| r.iter().find(|(k, _)| k == n).map(|(_, v)| v.clone())).collect()).collect();
+    let values = names
+        .iter()
+        .map(|n| {
+            rows.iter()
+                .map(|r| r.iter().find(|(k, _)| k == n).map(|(_, v)| v.clone()))
+                .collect()
+        })
+        .collect();
     Ok(frame(&names, values, rows.len())?)
 }
 
@@ -116,7 +148,14 @@ fn curves_table(jobs: &[&Job], layout: &Layout) -> anyhow::Result<DataFrame> {
     let curves = all.expect("at least one finished job");
     let keys: Vec<Vec<(String, J)>> = jobs.iter().map(|j| job_keys(j)).collect();
     let names: Vec<String> = keys[0].iter().map(|(n, _)| n.clone()).collect();
-    let values = (0..names.len()).map(|c| keys.iter().zip(&heights).flat_map(|(k, &h)| std::iter::repeat_n(Some(k[c].1.clone()), h)).collect()).collect();
+    let values = (0..names.len())
+        .map(|c| {
+            keys.iter()
+                .zip(&heights)
+                .flat_map(|(k, &h)| std::iter::repeat_n(Some(k[c].1.clone()), h))
+                .collect()
+        })
+        .collect();
     let mut table = frame(&names, values, curves.height())?;
     table.hstack_mut(curves.columns())?;
     Ok(table)
@@ -154,7 +193,9 @@ pub fn read_csv(path: &Path) -> anyhow::Result<DataFrame> {
 /// The bytes of `df` as CSV (header, `,`, shortest round-trip floats).
 pub fn csv_bytes(df: &DataFrame) -> PolarsResult<Vec<u8>> {
     let mut out = Vec::new();
-    CsvWriter::new(&mut out).include_header(true).finish(&mut df.clone())?;
+    CsvWriter::new(&mut out)
+        .include_header(true)
+        .finish(&mut df.clone())?;
     Ok(out)
 }
 
@@ -163,7 +204,8 @@ pub fn write_tables(tables: &Tables, spec: &str, layout: &Layout) -> anyhow::Res
     let dir = layout.spec_dir(spec);
     let paths = vec![dir.join(RUNS_FILE), dir.join(CURVES_FILE)];
     for (path, df) in paths.iter().zip([&tables.runs, &tables.curves]) {
-        write_atomic(path, &csv_bytes(df)?).with_context(|| format!("writing {}", path.display()))?;
+        write_atomic(path, &csv_bytes(df)?)
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     hashes::record(&layout.results, &layout.sums_lock(), &paths).context("updating SHA256SUMS")?;
     Ok(paths)

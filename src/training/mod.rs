@@ -152,6 +152,7 @@ fn train_single_threaded(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
     let mut batcher = Batcher::restore(state.batcher.clone())?;
     let t = &cfg.train;
     let dev = dfdx::prelude::Cpu::default();
+    let mut last_eval = None;
     while state.iteration < t.iterations {
         // Forward, backward, update.
         let idx = batcher.next_batch().to_vec();
@@ -178,6 +179,9 @@ fn train_single_threaded(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
                 &eval.metrics,
             ));
             state.window = [0.0; 4];
+            // The curve so far, for anyone watching a long run; rewritten at the end.
+            outputs::write_atomic(&opts.out_dir.join("curve.csv"), outputs::curve_csv(&state.curve).as_bytes())?;
+            last_eval = Some(eval);
         }
 
         // Checkpoint.
@@ -197,7 +201,7 @@ fn train_single_threaded(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
             });
         }
     }
-    let eval = setup.evaluate(&state);
+    let eval = last_eval.unwrap_or_else(|| setup.evaluate(&state));
     outputs::write_all(opts.out_dir, &setup, &state, &eval)
 }
 

@@ -9,30 +9,54 @@ use crate::harness::{Plan, PlanOptions, Spec};
 const SPEC: &str = "dataset: synthetic-1d\nseeds: 2\ntrain: {iterations: 120, eval_every: 40}\nsweep:\n  model.skills: [4, 6]\n";
 
 fn plan(text: &str) -> Plan {
-    Plan::new(&Spec::parse(Path::new("exp.yaml"), text.as_bytes()).unwrap(), &PlanOptions::default()).unwrap()
+    Plan::new(
+        &Spec::parse(Path::new("exp.yaml"), text.as_bytes()).unwrap(),
+        &PlanOptions::default(),
+    )
+    .unwrap()
 }
 
 fn settings(threads: usize) -> Settings {
-    Settings { threads, show_progress: false }
+    Settings {
+        threads,
+        show_progress: false,
+    }
 }
 
 fn fake(checkpoint_every: u64) -> Fake {
-    Fake { checkpoint_every, ..Default::default() }
+    Fake {
+        checkpoint_every,
+        ..Default::default()
+    }
 }
 
 /// Every stored file of a results folder with its bytes, for exact comparisons.
 fn contents(results: &Path) -> Vec<(String, Vec<u8>)> {
     let mut out = Vec::new();
-    for spec in fs::read_dir(results).unwrap().flatten().filter(|e| e.path().is_dir()) {
+    for spec in fs::read_dir(results)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().is_dir())
+    {
         for job in fs::read_dir(spec.path()).unwrap().flatten() {
             for f in fs::read_dir(job.path()).unwrap().flatten() {
                 if f.file_name() != "job.yaml" {
-                    out.push((f.path().strip_prefix(results).unwrap().display().to_string(), fs::read(f.path()).unwrap()));
+                    out.push((
+                        f.path()
+                            .strip_prefix(results)
+                            .unwrap()
+                            .display()
+                            .to_string(),
+                        fs::read(f.path()).unwrap(),
+                    ));
                 }
             }
         }
     }
-    out.push(("SHA256SUMS".into(), fs::read(results.join("SHA256SUMS")).unwrap()));
+    out.push((
+        "SHA256SUMS".into(),
+        fs::read(results.join("SHA256SUMS")).unwrap(),
+    ));
     out.sort();
     out
 }
@@ -46,14 +70,27 @@ fn a_run_finishes_every_job_and_a_rerun_skips_them_all() {
     assert_eq!((r.ran.len(), r.skipped.len(), r.failed.len()), (4, 0, 0));
     for job in &p.jobs {
         let d = layout.job_dir(job);
-        for f in ["curve.csv", "summary.json", "params.safetensors", "segments.csv", "library.csv", "job.yaml"] {
+        for f in [
+            "curve.csv",
+            "summary.json",
+            "params.safetensors",
+            "segments.csv",
+            "library.csv",
+            "job.yaml",
+        ] {
             assert!(d.join(f).is_file(), "{} lacks {f}", d.display());
         }
         let rec = JobRecord::read(&d).unwrap();
-        assert_eq!((rec.id.as_str(), rec.config.clone(), rec.resumed), (job.id.as_str(), job.config.clone(), false));
+        assert_eq!(
+            (rec.id.as_str(), rec.config.clone(), rec.resumed),
+            (job.id.as_str(), job.config.clone(), false)
+        );
     }
     assert!(hashes::verify(&layout.results).unwrap().passed());
-    assert!(!layout.scratch.join("exp").read_dir().unwrap().any(|_| true), "checkpoints and locks are gone");
+    assert!(
+        !layout.scratch.join("exp").read_dir().unwrap().any(|_| true),
+        "checkpoints and locks are gone"
+    );
     let again = run_plan(&p, &layout, &exec, &settings(2)).unwrap();
     assert_eq!((again.ran.len(), again.skipped.len()), (0, 4));
     assert_eq!(exec.calls.load(Ordering::SeqCst), 4, "nothing reran");
@@ -69,33 +106,62 @@ fn a_failed_job_is_reported_with_its_id_and_the_others_finish() {
     for (id, err) in &r.failed {
         let job = p.jobs.iter().find(|j| &j.id == id).unwrap();
         assert_eq!(job.config.model.skills, 7);
-        assert!(err.contains(&format!("training job {id}")) && err.contains("S = 7 diverged"), "{err}");
-        assert!(!layout.job_dir(job).exists(), "a failed job leaves no finished folder");
+        assert!(
+            err.contains(&format!("training job {id}")) && err.contains("S = 7 diverged"),
+            "{err}"
+        );
+        assert!(
+            !layout.job_dir(job).exists(),
+            "a failed job leaves no finished folder"
+        );
     }
     let retry = run_plan(&p, &layout, &fake(0), &settings(2)).unwrap();
-    assert_eq!((retry.skipped.len(), retry.failed.len()), (2, 2), "failed jobs are tried again");
+    assert_eq!(
+        (retry.skipped.len(), retry.failed.len()),
+        (2, 2),
+        "failed jobs are tried again"
+    );
 }
 
 #[test]
 fn a_crashed_job_resumes_from_its_checkpoint_and_matches_an_uninterrupted_run() {
     let dir = tempfile::tempdir().unwrap();
-    let (clean, crashed) = (Layout::new(&dir.path().join("clean"), None), Layout::new(&dir.path().join("crashed"), None));
+    let (clean, crashed) = (
+        Layout::new(&dir.path().join("clean"), None),
+        Layout::new(&dir.path().join("crashed"), None),
+    );
     let p = plan(SPEC);
     run_plan(&p, &clean, &fake(25), &settings(2)).unwrap();
-    let crash = Fake { checkpoint_every: 25, crash_at: Some(70), ..Default::default() };
+    let crash = Fake {
+        checkpoint_every: 25,
+        crash_at: Some(70),
+        ..Default::default()
+    };
     let r = run_plan(&p, &crashed, &crash, &settings(2)).unwrap();
     assert_eq!(r.failed.len(), 4);
-    assert!(crashed.scratch.join("exp").join(&p.jobs[0].id).join("ckpt/fake.json").is_file());
+    assert!(crashed
+        .scratch
+        .join("exp")
+        .join(&p.jobs[0].id)
+        .join("ckpt/fake.json")
+        .is_file());
     let r = run_plan(&p, &crashed, &fake(25), &settings(1)).unwrap();
     assert_eq!(r.ran.len(), 4);
-    assert!(JobRecord::read(&crashed.job_dir(&p.jobs[0])).unwrap().resumed);
+    assert!(
+        JobRecord::read(&crashed.job_dir(&p.jobs[0]))
+            .unwrap()
+            .resumed
+    );
     assert_eq!(contents(&clean.results), contents(&crashed.results));
 }
 
 #[test]
 fn one_and_two_workers_store_identical_files() {
     let dir = tempfile::tempdir().unwrap();
-    let (one, two) = (Layout::new(&dir.path().join("one"), None), Layout::new(&dir.path().join("two"), None));
+    let (one, two) = (
+        Layout::new(&dir.path().join("one"), None),
+        Layout::new(&dir.path().join("two"), None),
+    );
     let p = plan(SPEC);
     run_plan(&p, &one, &fake(30), &settings(1)).unwrap();
     run_plan(&p, &two, &fake(30), &settings(2)).unwrap();
@@ -107,14 +173,25 @@ fn two_concurrent_runs_on_one_folder_run_each_job_once() {
     let dir = tempfile::tempdir().unwrap();
     let layout = Layout::new(&dir.path().join("results"), None);
     let p = plan(&SPEC.replace("seeds: 2", "seeds: 3"));
-    let exec = Fake { delay: std::time::Duration::from_millis(1), ..Default::default() };
+    let exec = Fake {
+        delay: std::time::Duration::from_millis(1),
+        ..Default::default()
+    };
     let reports: Vec<Report> = std::thread::scope(|s| {
-        let handles: Vec<_> = (0..2).map(|_| s.spawn(|| run_plan(&p, &layout, &exec, &settings(2)).unwrap())).collect();
+        let handles: Vec<_> = (0..2)
+            .map(|_| s.spawn(|| run_plan(&p, &layout, &exec, &settings(2)).unwrap()))
+            .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    assert_eq!(exec.calls.load(Ordering::SeqCst), 6, "each job ran exactly once");
+    assert_eq!(
+        exec.calls.load(Ordering::SeqCst),
+        6,
+        "each job ran exactly once"
+    );
     assert_eq!(reports[0].ran.len() + reports[1].ran.len(), 6);
-    assert!(reports.iter().all(|r| r.failed.is_empty() && r.ran.len() + r.skipped.len() == 6));
+    assert!(reports
+        .iter()
+        .all(|r| r.failed.is_empty() && r.ran.len() + r.skipped.len() == 6));
     let v = hashes::verify(&layout.results).unwrap();
     assert!(v.passed() && v.ok == 6 * 4, "{v:?}");
 }
@@ -124,7 +201,10 @@ fn at_most_n_jobs_run_at_once_even_when_jobs_use_their_own_pool() {
     let dir = tempfile::tempdir().unwrap();
     let layout = Layout::new(&dir.path().join("results"), None);
     let p = plan(&SPEC.replace("seeds: 2", "seeds: 4"));
-    let exec = Fake { delay: std::time::Duration::from_micros(200), ..Default::default() };
+    let exec = Fake {
+        delay: std::time::Duration::from_micros(200),
+        ..Default::default()
+    };
     run_plan(&p, &layout, &exec, &settings(2)).unwrap();
     assert_eq!(exec.calls.load(Ordering::SeqCst), 8);
     assert_eq!(exec.max_running.load(Ordering::SeqCst), 2);
@@ -144,6 +224,12 @@ fn leftover_partial_outputs_of_a_killed_run_are_cleared() {
 
 #[test]
 fn the_default_scratch_folder_sits_beside_the_results() {
-    assert_eq!(Layout::new(Path::new("results"), None).scratch, Path::new("./scratch/results"));
-    assert_eq!(Layout::new(Path::new("/a/b/res"), None).scratch, Path::new("/a/b/scratch/res"));
+    assert_eq!(
+        Layout::new(Path::new("results"), None).scratch,
+        Path::new("./scratch/results")
+    );
+    assert_eq!(
+        Layout::new(Path::new("/a/b/res"), None).scratch,
+        Path::new("/a/b/scratch/res")
+    );
 }

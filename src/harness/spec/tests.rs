@@ -6,7 +6,8 @@ use super::*;
 const GOOD: &str = "dataset: synthetic-1d\nseeds: 3\n";
 
 fn err(text: &[u8]) -> String {
-    let e = Spec::parse(Path::new("experiments/bad.yaml"), text).and_then(|s| crate::harness::Plan::new(&s, &Default::default()).map(|_| s));
+    let e = Spec::parse(Path::new("experiments/bad.yaml"), text)
+        .and_then(|s| crate::harness::Plan::new(&s, &Default::default()).map(|_| s));
     e.expect_err("a malformed spec was accepted").to_string()
 }
 
@@ -70,19 +71,32 @@ fn every_malformed_spec_is_rejected_with_its_location_key_and_fix() {
 #[test]
 fn a_non_utf8_spec_is_named_with_the_bad_byte() {
     let msg = err(b"dataset: synthetic-1d\nseeds: 3\ndescription: caf\xe9\n");
-    assert!(msg.contains("bad.yaml:3:17: `(encoding)`: byte 0xe9 is not UTF-8"), "{msg}");
+    assert!(
+        msg.contains("bad.yaml:3:17: `(encoding)`: byte 0xe9 is not UTF-8"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn a_file_stem_that_cannot_name_a_folder_is_rejected() {
-    let e = Spec::parse(Path::new("experiments/my spec.yaml"), GOOD.as_bytes()).unwrap_err().to_string();
-    assert!(e.contains("`(file name)`") && e.contains("`my spec`"), "{e}");
+    let e = Spec::parse(Path::new("experiments/my spec.yaml"), GOOD.as_bytes())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`(file name)`") && e.contains("`my spec`"),
+        "{e}"
+    );
 }
 
 #[test]
 fn a_missing_file_names_the_file() {
-    let e = Spec::load(Path::new("/nonexistent/nothing.yaml")).unwrap_err().to_string();
-    assert!(e.starts_with("/nonexistent/nothing.yaml: cannot read the spec"), "{e}");
+    let e = Spec::load(Path::new("/nonexistent/nothing.yaml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("/nonexistent/nothing.yaml: cannot read the spec"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -92,9 +106,19 @@ fn overrides_merge_onto_the_preset_and_keep_the_rest() {
     assert_eq!((s.name.as_str(), s.seeds.clone()), ("ok", vec![0, 4]));
     let cfg: RunConfig = serde_json::from_value(s.base.clone()).unwrap();
     let preset = RunConfig::preset("synthetic-1d").unwrap();
-    assert_eq!((cfg.model.skills, cfg.model.hidden), (8, preset.model.hidden));
+    assert_eq!(
+        (cfg.model.skills, cfg.model.hidden),
+        (8, preset.model.hidden)
+    );
     assert_eq!((cfg.train.lr, cfg.train.eval_every), (1.0, 50));
-    assert_eq!((cfg.train.c_d.start, cfg.train.c_d.end, cfg.train.c_d.iterations), (0.0, 2.0, preset.train.c_d.iterations));
+    assert_eq!(
+        (
+            cfg.train.c_d.start,
+            cfg.train.c_d.end,
+            cfg.train.c_d.iterations
+        ),
+        (0.0, 2.0, preset.train.c_d.iterations)
+    );
     assert_eq!(cfg.data, preset.data);
 }
 
@@ -103,6 +127,12 @@ fn a_sweep_over_a_mapping_merges_each_value_onto_the_preset() {
     let text = "dataset: synthetic-1d\nseeds: 1\nsweep:\n  train.temperature: [{end: 0.5}, {start: 2, end: 0.1}]\n";
     let s = Spec::parse(Path::new("t.yaml"), text.as_bytes()).unwrap();
     let v = &s.sweep[0].values;
-    assert_eq!(v[0], serde_json::json!({"start": 1.0, "end": 0.5, "iterations": 30000}));
-    assert_eq!(v[1], serde_json::json!({"start": 2.0, "end": 0.1, "iterations": 30000}));
+    assert_eq!(
+        v[0],
+        serde_json::json!({"start": 1.0, "end": 0.5, "iterations": 30000})
+    );
+    assert_eq!(
+        v[1],
+        serde_json::json!({"start": 2.0, "end": 0.1, "iterations": 30000})
+    );
 }
