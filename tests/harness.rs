@@ -202,7 +202,7 @@ fn verify_names_a_tampered_file() {
     copy_tree(&reference().1, &results);
     let victim = job_dirs(&results)[1].join("curve.csv");
     let mut text = fs::read_to_string(&victim).unwrap();
-    text.push_str("\n");
+    text.push('\n');
     fs::write(&victim, text).unwrap();
     let out = skid(&["verify"], &results).output().unwrap();
     assert!(!out.status.success());

@@ -30,6 +30,9 @@ pub mod size {
     pub const NOTE: f64 = 22.0;
 }
 
+/// Height of the caption strip at the bottom of every figure (two lines fit).
+pub const FOOT: u32 = 56;
+
 /// Registers the embedded font once per process; every figure calls this first.
 pub fn init_font() {
     static ONCE: Once = Once::new();
@@ -148,6 +151,8 @@ pub struct Axes<'s> {
     pub x_desc: &'s str,
     pub y_desc: &'s str,
     pub title: Option<&'s str>,
+    /// Numeric x tick labels (off for categories, which draw their own).
+    pub x_ticks: bool,
 }
 
 /// A chart in the house style: light grid, ticks and axis labels in the embedded font.
@@ -165,7 +170,7 @@ pub fn chart<'a, DB: DrawingBackend>(area: &'a Area<DB>, axes: &Axes) -> Result<
         .axis_desc_style(font(size::LABEL))
         .bold_line_style(GRID)
         .light_line_style(TRANSPARENT)
-        .x_labels(6)
+        .x_labels(if axes.x_ticks { 6 } else { 0 })
         .y_labels(5)
         .x_label_formatter(&|v| tick(*v))
         .y_label_formatter(&|v| tick(*v))
@@ -183,10 +188,11 @@ pub fn tick(v: f64) -> String {
     } else {
         format!("{v:.2}").trim_end_matches('0').trim_end_matches('.').to_string()
     };
+    // A true minus sign, as in print.
     if s == "-0" {
         "0".into()
     } else {
-        s
+        s.replace('-', "\u{2212}")
     }
 }
 
@@ -200,7 +206,7 @@ pub fn text<DB: DrawingBackend>(area: &Area<DB>, s: &str, at: (i32, i32), style:
 /// embedded font has one weight, so bold is two strokes one pixel apart.
 pub fn panel_letter<DB: DrawingBackend>(area: &Area<DB>, letter: &str) -> Plot {
     for dx in [0, 1] {
-        text(area, letter, (4 + dx, 2), font(size::LETTER), (HPos::Left, VPos::Top))?;
+        text(area, letter, (6 + dx, 8), font(size::LETTER), (HPos::Left, VPos::Top))?;
     }
     Ok(())
 }
@@ -216,10 +222,29 @@ pub fn heading<DB: DrawingBackend>(area: &Area<DB>, title: &str, note: &str, lef
     text(area, note, (left + w + 18, y), font(size::CAPTION).color(&MUTED), (HPos::Left, VPos::Center))
 }
 
-/// The small grey caption line at the bottom of every figure.
+/// The small grey caption line at the bottom of every figure; parts joined by
+/// " · ", wrapped onto a second line when they do not fit.
 pub fn caption_line<DB: DrawingBackend>(area: &Area<DB>, line: &str) -> Plot {
-    let (_, h) = area.dim_in_pixel();
-    text(area, line, (12, h as i32 / 2), font(size::CAPTION).color(&MUTED), (HPos::Left, VPos::Center))
+    let (w, h) = area.dim_in_pixel();
+    let style = font(size::CAPTION).color(&MUTED);
+    let fits = |s: &str| area.estimate_text_size(s, &style).map(|(tw, _)| tw + 24 <= w);
+    let parts: Vec<&str> = line.split(" · ").collect();
+    let mut lines = vec![String::new()];
+    for p in parts {
+        let last = lines.last_mut().expect("one line");
+        let joined = if last.is_empty() { p.to_string() } else { format!("{last} · {p}") };
+        if last.is_empty() || fits(&joined)? {
+            *last = joined;
+        } else {
+            lines.push(p.to_string());
+        }
+    }
+    let step = size::CAPTION as i32 + 6;
+    let y0 = h as i32 / 2 - step * (lines.len() as i32 - 1) / 2;
+    for (i, l) in lines.iter().enumerate() {
+        text(area, l, (12, y0 + step * i as i32), style.clone(), (HPos::Left, VPos::Center))?;
+    }
+    Ok(())
 }
 
 /// A framed placeholder for a panel whose results do not exist yet.
@@ -260,12 +285,26 @@ pub fn legend<DB: DrawingBackend>(area: &Area<DB>, left: i32, entries: &[(Mark, 
     Ok(())
 }
 
-/// The colour key of skills 1..=`skills` (numbered from 1, as on every axis).
+/// The colour key of skills 1..=`skills` (numbered from 1, as on every axis):
+/// numbered squares, compact enough for 12 skills.
 pub fn skill_key<DB: DrawingBackend>(area: &Area<DB>, left: i32, skills: usize) -> Plot {
-    let entries: Vec<(Mark, String)> = (0..skills).map(|k| (Mark::Swatch(skill_color(k), 1.0), format!("{}", k + 1))).collect();
     let (_, h) = area.dim_in_pixel();
-    text(area, "skill:", (left, h as i32 / 2), font(size::LABEL), (HPos::Left, VPos::Center))?;
-    legend(area, left + 62, &entries)
+    let y = h as i32 / 2;
+    text(area, "skills", (left, y), font(size::LABEL), (HPos::Left, VPos::Center))?;
+    let mut x = left + area.estimate_text_size("skills", &font(size::LABEL))?.0 as i32 + 14;
+    for k in 0..skills {
+        let c = skill_color(k);
+        area.draw(&Rectangle::new([(x, y - 15), (x + 32, y + 15)], c.filled()))?;
+        let ink = if luminance(c) > 0.55 { BLACK } else { WHITE };
+        text(area, &format!("{}", k + 1), (x + 16, y), font(size::TICK).color(&ink), (HPos::Center, VPos::Center))?;
+        x += 36;
+    }
+    Ok(())
+}
+
+/// Relative luminance in [0, 1], to pick black or white text on a colour.
+fn luminance(c: RGBColor) -> f64 {
+    (0.2126 * c.0 as f64 + 0.7152 * c.1 as f64 + 0.0722 * c.2 as f64) / 255.0
 }
 
 /// Quantiles of one curve over runs, per x: the median and the 50 % and 90 % bands.
@@ -448,7 +487,10 @@ pub fn violin<DB: DrawingBackend>(chart: &mut Chart<DB>, x: f64, half: f64, valu
     if values.is_empty() {
         return Ok(());
     }
-    let grid: Vec<f64> = (0..=120).map(|i| y.start + (y.end - y.start) * i as f64 / 120.0).collect();
+    // Cut the tails one unit beyond the data (as seaborn's `cut`), inside `y`.
+    let (lo, hi) = extent(values.iter().copied()).unwrap_or((y.start, y.end));
+    let (lo, hi) = ((lo - 1.0).max(y.start), (hi + 1.0).min(y.end));
+    let grid: Vec<f64> = (0..=120).map(|i| lo + (hi - lo) * i as f64 / 120.0).collect();
     let d = density(values, &grid, min_bw);
     let top = d.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
     let mut pts: Vec<(f64, f64)> = grid.iter().zip(&d).map(|(&g, &v)| (x + half * v / top, g)).collect();
@@ -504,8 +546,8 @@ mod tests {
     fn ticks_drop_trailing_zeros() {
         assert_eq!(tick(0.5), "0.5");
         assert_eq!(tick(-0.0), "0");
-        assert_eq!(tick(-2500.0), "-2500");
-        assert_eq!(tick(12.25), "12.2");
+        assert_eq!(tick(-2500.0), "\u{2212}2500");
+        assert_eq!(tick(12.34), "12.3");
         assert_eq!(tick(0.25), "0.25");
     }
 }

@@ -79,10 +79,17 @@ pub fn read_sums(results: &Path) -> io::Result<BTreeMap<String, String>> {
 /// Adds or replaces the entries of `files` (CSV and JSON only), under a lock so
 /// concurrent runs do not lose each other's entries.
 pub fn record(results: &Path, lock: &Path, files: &[PathBuf]) -> io::Result<()> {
+    let pairs: Vec<(PathBuf, PathBuf)> = files.iter().map(|f| (f.clone(), f.clone())).collect();
+    record_as(results, lock, &pairs)
+}
+
+/// Like [`record`], for files hashed now at one path and stored soon at another:
+/// each pair is (stored path under `results`, file to hash).
+pub fn record_as(results: &Path, lock: &Path, files: &[(PathBuf, PathBuf)]) -> io::Result<()> {
     let _held = JobLock::acquire(lock)?;
     let mut sums = read_sums(results)?;
-    for f in files.iter().filter(|f| covered(f)) {
-        sums.insert(relative(results, f), hash_file(f)?);
+    for (stored, now) in files.iter().filter(|(s, _)| covered(s)) {
+        sums.insert(relative(results, stored), hash_file(now)?);
     }
     let text: String = sums
         .iter()

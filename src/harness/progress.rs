@@ -2,7 +2,7 @@
 //! latest test log-likelihood) under an overall bar over all iterations left.
 //! Without a terminal the bars stay hidden and each job prints one line when it ends.
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::time::Duration;
 
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -13,6 +13,9 @@ use super::plan::Job;
 pub struct Display {
     multi: MultiProgress,
     overall: ProgressBar,
+    jobs: usize,
+    done: AtomicUsize,
+    failed: AtomicUsize,
 }
 
 /// The bar of one running job; reports iterations into the overall bar too.
@@ -38,8 +41,9 @@ pub fn label(job: &Job) -> String {
 }
 
 impl Display {
-    /// `iterations`: the iterations of all jobs this run may execute.
-    pub fn new(iterations: u64, visible: bool) -> Self {
+    /// `iterations`: the iterations of the jobs this run may execute; `jobs`
+    /// of the plan, of which `done` are finished already.
+    pub fn new(iterations: u64, jobs: usize, done: usize, visible: bool) -> Self {
         let target = if visible {
             ProgressDrawTarget::stderr()
         } else {
@@ -54,7 +58,31 @@ impl Display {
             .expect("valid template"),
         );
         overall.enable_steady_tick(Duration::from_millis(500));
-        Self { multi, overall }
+        let d = Self {
+            multi,
+            overall,
+            jobs,
+            done: AtomicUsize::new(done),
+            failed: AtomicUsize::new(0),
+        };
+        d.update_message();
+        d
+    }
+
+    /// Counts a job that ended in this run, in the overall bar's message.
+    pub fn count(&self, ok: bool) {
+        let counter = if ok { &self.done } else { &self.failed };
+        counter.fetch_add(1, Ordering::Relaxed);
+        self.update_message();
+    }
+
+    fn update_message(&self) {
+        let (done, failed) = (
+            self.done.load(Ordering::Relaxed),
+            self.failed.load(Ordering::Relaxed),
+        );
+        self.overall
+            .set_message(format!("{done}/{} jobs done, {failed} failed", self.jobs));
     }
 
     pub fn start(&self, job: &Job) -> JobBar<'_> {
@@ -62,7 +90,7 @@ impl Display {
             .multi
             .insert_before(&self.overall, ProgressBar::new(job.config.train.iterations));
         bar.set_style(
-            ProgressStyle::with_template("{prefix} {bar:20} {pos}/{len} {per_sec} ETA {eta} {msg}")
+            ProgressStyle::with_template("{prefix} {bar:20} {pos}/{len} it, ETA {eta} {msg}")
                 .expect("valid template"),
         );
         bar.set_prefix(label(job));
@@ -76,10 +104,6 @@ impl Display {
     /// Prints a line above the bars (or to stderr when they are hidden).
     pub fn println(&self, line: &str) {
         self.multi.suspend(|| eprintln!("{line}"));
-    }
-
-    pub fn set_message(&self, msg: String) {
-        self.overall.set_message(msg);
     }
 
     /// A job that will not run (skipped or failed) no longer counts towards the ETA.

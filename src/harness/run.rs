@@ -101,13 +101,18 @@ pub fn run_plan(
 ) -> anyhow::Result<Report> {
     fs::create_dir_all(layout.spec_dir(&plan.spec))
         .with_context(|| format!("creating {}", layout.spec_dir(&plan.spec).display()))?;
-    let todo: u64 = plan
+    let todo: Vec<&Job> = plan
         .jobs
         .iter()
         .filter(|j| !layout.job_dir(j).exists())
-        .map(|j| j.config.train.iterations)
-        .sum();
-    let display = Display::new(todo, settings.show_progress);
+        .collect();
+    let iterations = todo.iter().map(|j| j.config.train.iterations).sum();
+    let display = Display::new(
+        iterations,
+        plan.jobs.len(),
+        plan.jobs.len() - todo.len(),
+        settings.show_progress,
+    );
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(settings.threads.max(1))
         .build()
@@ -200,11 +205,13 @@ fn attempt(
     // Another process may have finished the job between the check and the lock.
     if done.exists() {
         display.forget(iterations);
+        display.count(true);
         return Outcome::Skipped;
     }
     let start = Instant::now();
     match execute(job, layout, exec, display, lock) {
         Ok(()) => {
+            display.count(true);
             display.println(&format!(
                 "done    {} in {:.1} s",
                 label(job),
@@ -214,6 +221,7 @@ fn attempt(
         }
         Err(e) => {
             let msg = format!("{e:#}");
+            display.count(false);
             display.println(&format!("FAILED  {} ({}): {msg}", label(job), job.id));
             Outcome::Failed(msg)
         }
@@ -244,14 +252,21 @@ fn execute(
     result.with_context(|| format!("training job {}", job.id))?;
     JobRecord::new(job, start.elapsed().as_secs_f64(), resumed).write(&out)?;
     let done = layout.job_dir(job);
+    anyhow::ensure!(
+        !done.exists(),
+        "{} already exists: a run with another scratch folder finished this job",
+        done.display()
+    );
+    // Hashes first: a crash before the rename leaves listed-but-missing files
+    // (rerun fixes them), never a finished job that SHA256SUMS does not cover.
+    let files: Vec<(PathBuf, PathBuf)> = hashes::covered_files(&out)?
+        .into_iter()
+        .map(|f| (done.join(f.file_name().expect("a file name")), f))
+        .collect();
+    hashes::record_as(&layout.results, &layout.sums_lock(), &files)
+        .context("updating SHA256SUMS")?;
     publish_dir(&out, &done)
         .with_context(|| format!("moving {} to {}", out.display(), done.display()))?;
-    hashes::record(
-        &layout.results,
-        &layout.sums_lock(),
-        &hashes::covered_files(&done)?,
-    )
-    .context("updating SHA256SUMS")?;
     lock.remove()
         .with_context(|| format!("removing the lock of {}", job.id))?;
     fs::remove_dir_all(&work)

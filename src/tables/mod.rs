@@ -131,21 +131,13 @@ fn runs_table(jobs: &[&Job], layout: &Layout) -> anyhow::Result<DataFrame> {
 }
 
 fn curves_table(jobs: &[&Job], layout: &Layout) -> anyhow::Result<DataFrame> {
-    let mut all: Option<DataFrame> = None;
-    let mut heights = Vec::new();
+    let mut frames = Vec::new();
     for job in jobs {
         let path = layout.job_dir(job).join("curve.csv");
-        let df = read_curve(&path)?;
-        heights.push(df.height());
-        match &mut all {
-            None => all = Some(df),
-            Some(a) if a.schema() == df.schema() => {
-                a.vstack_mut_owned(df)?;
-            }
-            Some(a) => bail!("{} has the columns {:?}, but the first job's curve has {:?}; collect jobs of one trainer version", path.display(), df.get_column_names(), a.get_column_names()),
-        }
+        frames.push((read_curve(&path)?, path));
     }
-    let curves = all.expect("at least one finished job");
+    let heights: Vec<usize> = frames.iter().map(|(df, _)| df.height()).collect();
+    let curves = stack(frames)?;
     let keys: Vec<Vec<(String, J)>> = jobs.iter().map(|j| job_keys(j)).collect();
     let names: Vec<String> = keys[0].iter().map(|(n, _)| n.clone()).collect();
     let values = (0..names.len())
@@ -161,17 +153,56 @@ fn curves_table(jobs: &[&Job], layout: &Layout) -> anyhow::Result<DataFrame> {
     Ok(table)
 }
 
-/// Reads one `curve.csv`: `iteration` as Int64, every other numeric (or empty) column as Float64,
-/// so curves of different jobs stack whatever their values look like.
+/// Stacks the curves of all jobs under the job columns. A column that is an
+/// integer in one job and a float (or empty) in another becomes a float column.
+fn stack(frames: Vec<(DataFrame, PathBuf)>) -> anyhow::Result<DataFrame> {
+    let names = frames[0].0.get_column_names_owned();
+    let mut widest: Vec<DataType> = frames[0].0.dtypes();
+    for (df, path) in &frames {
+        if df.get_column_names_owned() != names {
+            bail!("{} has the columns {:?}, but the first job's curve has {:?}; collect jobs of one trainer version", path.display(), df.get_column_names(), names);
+        }
+        for (w, d) in widest.iter_mut().zip(df.dtypes()) {
+            if *w != d {
+                *w = if w.is_primitive_numeric() && d.is_primitive_numeric() {
+                    DataType::Float64
+                } else {
+                    DataType::String
+                };
+            }
+        }
+    }
+    let mut out: Option<DataFrame> = None;
+    for (df, _) in frames {
+        let cast = df
+            .columns()
+            .iter()
+            .zip(&widest)
+            .map(|(c, w)| c.cast(w))
+            .collect::<PolarsResult<Vec<_>>>()?;
+        let df = DataFrame::new(df.height(), cast)?;
+        match &mut out {
+            None => out = Some(df),
+            Some(o) => {
+                o.vstack_mut_owned(df)?;
+            }
+        }
+    }
+    Ok(out.expect("at least one finished job"))
+}
+
+/// Reads one `curve.csv`: integer columns as Int64, other numeric or empty
+/// columns as Float64 (an evaluation that was not made is an empty cell).
 pub fn read_curve(path: &Path) -> anyhow::Result<DataFrame> {
     let df = read_csv(path)?;
     let mut columns = Vec::new();
     for c in df.columns() {
-        let numeric = c.dtype().is_primitive_numeric() || c.null_count() == c.len();
-        let cast = match (c.name().as_str(), numeric) {
-            ("iteration", _) => c.cast(&DataType::Int64)?,
-            (_, true) => c.cast(&DataType::Float64)?,
-            _ => c.clone(),
+        let cast = if c.dtype().is_integer() {
+            c.cast(&DataType::Int64)?
+        } else if c.dtype().is_primitive_numeric() || c.null_count() == c.len() {
+            c.cast(&DataType::Float64)?
+        } else {
+            c.clone()
         };
         columns.push(cast);
     }

@@ -132,7 +132,7 @@ fn shards_merged_from_two_folders_collect_like_one_full_run() {
     );
     run(&full, &PlanOptions::default());
     let p = plan(&PlanOptions::default());
-    let m = merge_from(&p, &a, &[b.results.clone()]).unwrap();
+    let m = merge_from(&p, &a, std::slice::from_ref(&b.results)).unwrap();
     assert_eq!((m.copied.len(), m.conflicts.len()), (2, 0));
     let merged = csv_bytes(&collect(&p, &a).unwrap().curves).unwrap();
     assert_eq!(
@@ -153,7 +153,7 @@ fn a_tampered_job_is_not_merged() {
     let p = plan(&PlanOptions::default());
     let victim = b.job_dir(&p.jobs[1]).join("summary.json");
     fs::write(&victim, "{}").unwrap();
-    let e = merge_from(&p, &a, &[b.results.clone()])
+    let e = merge_from(&p, &a, std::slice::from_ref(&b.results))
         .unwrap_err()
         .to_string();
     assert!(
@@ -187,4 +187,40 @@ fn bands_give_linear_quantiles_per_group() {
         (col("test_ll_q05")[0] - 1.2).abs() < 1e-12 && (col("test_ll_q95")[0] - 4.8).abs() < 1e-12
     );
     assert_eq!(b.get_column_names().len(), 1 + 5);
+}
+
+#[test]
+fn curves_stack_with_integer_columns_widened_to_floats_where_jobs_disagree() {
+    let a = DataFrame::new(
+        2,
+        vec![
+            Column::new("iteration".into(), [1i64, 2]),
+            Column::new("missed".into(), [3i64, 2]),
+        ],
+    )
+    .unwrap();
+    let b = DataFrame::new(
+        1,
+        vec![
+            Column::new("iteration".into(), [1i64]),
+            Column::new("missed".into(), [0.5f64]),
+        ],
+    )
+    .unwrap();
+    let s = stack(vec![(a.clone(), "a.csv".into()), (b, "b.csv".into())]).unwrap();
+    assert_eq!(s.dtypes(), [DataType::Int64, DataType::Float64]);
+    assert_eq!(
+        s.column("missed")
+            .unwrap()
+            .f64()
+            .unwrap()
+            .into_no_null_iter()
+            .collect::<Vec<_>>(),
+        [3.0, 2.0, 0.5]
+    );
+    let c = DataFrame::new(1, vec![Column::new("iteration".into(), [1i64])]).unwrap();
+    let e = stack(vec![(a, "a.csv".into()), (c, "c/curve.csv".into())])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("c/curve.csv has the columns"), "{e}");
 }
