@@ -8,6 +8,7 @@ pub mod cli;
 pub mod config;
 pub mod data;
 pub mod evaluation;
+pub mod figures;
 pub mod harness;
 pub mod provenance;
 pub mod tables;

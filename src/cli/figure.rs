@@ -33,20 +33,35 @@ impl FromStr for SlotSpec {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         let slots: Vec<&str> = DATA_SETS.iter().chain(&STUDIES).map(|s| s.spec).collect();
-        let (slot, spec) = s.split_once('=').ok_or_else(|| format!("expected SLOT=SPEC, e.g. synthetic-1d=smoke; slots: {}", slots.join(", ")))?;
+        let (slot, spec) = s.split_once('=').ok_or_else(|| {
+            format!(
+                "expected SLOT=SPEC, e.g. synthetic-1d=smoke; slots: {}",
+                slots.join(", ")
+            )
+        })?;
         if !slots.contains(&slot) {
-            return Err(format!("unknown slot `{slot}`: use one of {}", slots.join(", ")));
+            return Err(format!(
+                "unknown slot `{slot}`: use one of {}",
+                slots.join(", ")
+            ));
         }
         if spec.is_empty() {
-            return Err(format!("no spec after `{slot}=`: name a results folder, e.g. {slot}=smoke"));
+            return Err(format!(
+                "no spec after `{slot}=`: name a results folder, e.g. {slot}=smoke"
+            ));
         }
-        Ok(Self { slot: slot.into(), spec: spec.into() })
+        Ok(Self {
+            slot: slot.into(),
+            spec: spec.into(),
+        })
     }
 }
 
 pub fn run(a: FigureArgs) -> anyhow::Result<()> {
     let mut sources = Sources::new(&a.results);
-    sources.overrides.extend(a.specs.iter().map(|s| (s.slot.clone(), s.spec.clone())));
+    sources
+        .overrides
+        .extend(a.specs.iter().map(|s| (s.slot.clone(), s.spec.clone())));
     if a.figure == "all" {
         return draw_all(&sources, &a);
     }
@@ -57,7 +72,12 @@ pub fn run(a: FigureArgs) -> anyhow::Result<()> {
 
 fn report(d: figures::Drawn) {
     let (w, h) = d.figure.size();
-    println!("{}: wrote {} and {} ({w}×{h})", d.figure, d.png.display(), d.svg.display());
+    println!(
+        "{}: wrote {} and {} ({w}×{h})",
+        d.figure,
+        d.png.display(),
+        d.svg.display()
+    );
     for m in &d.missing {
         println!("  {}: {m}", d.figure);
     }
@@ -79,7 +99,11 @@ fn draw_all(sources: &Sources, a: &FigureArgs) -> anyhow::Result<()> {
             }
         }
     }
-    println!("{drawn} of {} figures drawn into {}", Figure::ALL.len(), a.out.display());
+    println!(
+        "{drawn} of {} figures drawn into {}",
+        Figure::ALL.len(),
+        a.out.display()
+    );
     if !failed.is_empty() {
         bail!("{} failed: {}", failed.join(", "), "see the messages above");
     }
@@ -89,5 +113,6 @@ fn draw_all(sources: &Sources, a: &FigureArgs) -> anyhow::Result<()> {
 /// The error text without the leading "figN: " the line already shows.
 fn skip_reason(e: &FigureError) -> String {
     let s = e.to_string();
-    s.split_once(": ").map_or(s.clone(), |(_, rest)| rest.to_string())
+    s.split_once(": ")
+        .map_or(s.clone(), |(_, rest)| rest.to_string())
 }

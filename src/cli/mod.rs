@@ -1,6 +1,7 @@
 //! Command-line interface: parses arguments and calls the library.
 pub mod harness;
 mod bench;
+mod figure;
 mod train;
 
 use clap::Parser;
@@ -24,6 +25,8 @@ pub enum Command {
     Bench(bench::BenchArgs),
     #[command(flatten)]
     Harness(harness::HarnessCommand),
+    /// Draw a paper figure (fig3 … fig8, or all) from collected results into figures/.
+    Figure(figure::FigureArgs),
 }
 
 pub fn run() -> anyhow::Result<()> {
@@ -32,5 +35,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Train(args) => train::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Harness(cmd) => harness::run(cmd),
+        Command::Figure(args) => figure::run(args),
     }
 }

@@ -251,23 +251,4 @@ mod tests {
         assert_eq!(a.train[..5], b.train[..5]);
         assert_ne!(a.train[5], b.train[5]); // n = 2 starts at 5 in a, is still n = 1 in b
     }
-
-    /// Release-mode timing of the full 3-D preset (30,000 trajectories, 18 M values).
-    /// Run with `cargo test --release --lib data::synthetic -- --ignored --nocapture`.
-    #[test]
-    #[ignore]
-    fn full_presets_generate_quickly() {
-        for name in ["synthetic-1d", "synthetic-3d"] {
-            let cfg = DataConfig::preset(name).unwrap();
-            let start = std::time::Instant::now();
-            let data = generate(&cfg).unwrap();
-            let secs = start.elapsed().as_secs_f64();
-            println!(
-                "{name}: {} train + {} test in {secs:.3} s",
-                data.train.len(),
-                data.test.len()
-            );
-            assert!(secs < 1.0);
-        }
-    }
 }

@@ -21,7 +21,10 @@ pub struct Fig3 {
 impl Fig3 {
     pub fn load(sources: &Sources) -> Result<Self, FigureError> {
         let rows = Row::load_all(Figure::Fig3, sources, true)?;
-        let missing = rows.iter().filter_map(|r| r.missing_note(sources)).collect();
+        let missing = rows
+            .iter()
+            .filter_map(|r| r.missing_note(sources))
+            .collect();
         Ok(Self { rows, missing })
     }
 }
@@ -31,7 +34,9 @@ impl Fig3 {
 pub fn pick(trajectories: &[Trajectory], n: usize) -> Vec<&Trajectory> {
     let m = trajectories.len();
     let n = n.min(m);
-    (0..n).map(|i| &trajectories[(2 * i + 1) * m / (2 * n)]).collect()
+    (0..n)
+        .map(|i| &trajectories[(2 * i + 1) * m / (2 * n)])
+        .collect()
 }
 
 /// The value range of trajectories (data and reconstruction) or of a library.
@@ -49,27 +54,64 @@ pub struct Labels {
 
 /// One test trajectory: every dimension solid, its reconstruction dashed, the
 /// segments' skills as background.
-pub fn trajectory_panel<DB: DrawingBackend>(area: &Area<DB>, tr: &Trajectory, title: &str, labels: Labels) -> Plot {
+pub fn trajectory_panel<DB: DrawingBackend>(
+    area: &Area<DB>,
+    tr: &Trajectory,
+    title: &str,
+    labels: Labels,
+) -> Plot {
     let y = value_range(tr.values.iter().chain(&tr.reconstruction).copied());
     let x = 0.0..(tr.steps.saturating_sub(1)) as f64;
-    let axes = Axes { x, y: y.clone(), x_desc: if labels.x { "time step" } else { "" }, y_desc: if labels.y { "position" } else { "" }, title: Some(title), x_ticks: true };
+    let axes = Axes {
+        x,
+        y: y.clone(),
+        x_desc: if labels.x { "time step" } else { "" },
+        y_desc: if labels.y { "position" } else { "" },
+        title: Some(title),
+        x_ticks: true,
+    };
     let mut c = style::chart(area, &axes)?;
     style::segment_background(&mut c, &tr.skill, y.clone())?;
     for d in 0..tr.dim {
-        let clamp = |v: Vec<(f64, f64)>| v.into_iter().map(|(t, v)| (t, v.clamp(y.start, y.end))).collect::<Vec<_>>();
-        c.draw_series(LineSeries::new(clamp(tr.series(d, false)), dim_color(d).stroke_width(2)))?;
+        let clamp = |v: Vec<(f64, f64)>| {
+            v.into_iter()
+                .map(|(t, v)| (t, v.clamp(y.start, y.end)))
+                .collect::<Vec<_>>()
+        };
+        style::polyline(
+            &mut c,
+            &clamp(tr.series(d, false)),
+            dim_color(d).stroke_width(2),
+        )?;
         style::dashed(&mut c, clamp(tr.series(d, true)), dim_color(d))?;
     }
     Ok(())
 }
 
 /// One dimension of the skill library: each skill decoded from its one-hot.
-pub fn library_panel<DB: DrawingBackend>(area: &Area<DB>, lib: &Library, d: usize, title: &str, labels: Labels) -> Plot {
-    let y = value_range((0..lib.skills()).flat_map(|k| lib.series(k, d)).map(|p| p.1));
-    let axes = Axes { x: 0.0..(lib.steps.saturating_sub(1)) as f64, y, x_desc: if labels.x { "step within skill" } else { "" }, y_desc: if labels.y { "position" } else { "" }, title: Some(title), x_ticks: true };
+pub fn library_panel<DB: DrawingBackend>(
+    area: &Area<DB>,
+    lib: &Library,
+    d: usize,
+    title: &str,
+    labels: Labels,
+) -> Plot {
+    let y = value_range(
+        (0..lib.skills())
+            .flat_map(|k| lib.series(k, d))
+            .map(|p| p.1),
+    );
+    let axes = Axes {
+        x: 0.0..(lib.steps.saturating_sub(1)) as f64,
+        y,
+        x_desc: if labels.x { "step within skill" } else { "" },
+        y_desc: if labels.y { "position" } else { "" },
+        title: Some(title),
+        x_ticks: true,
+    };
     let mut c = style::chart(area, &axes)?;
     for k in 0..lib.skills() {
-        c.draw_series(LineSeries::new(lib.series(k, d), skill_color(k).stroke_width(3)))?;
+        style::polyline(&mut c, &lib.series(k, d), skill_color(k).stroke_width(3))?;
     }
     Ok(())
 }
@@ -77,7 +119,10 @@ pub fn library_panel<DB: DrawingBackend>(area: &Area<DB>, lib: &Library, d: usiz
 /// The legend strip shared by Figs. 3 and 7: skill colours, then line styles.
 pub fn key<DB: DrawingBackend>(area: &Area<DB>, skills: usize, dims: usize) -> Plot {
     style::skill_key(area, 16, skills)?;
-    let mut entries = vec![(Mark::Line(style::TEXT), "data".to_string()), (Mark::Dashed(style::TEXT), "reconstruction".to_string())];
+    let mut entries = vec![
+        (Mark::Line(style::TEXT), "data".to_string()),
+        (Mark::Dashed(style::TEXT), "reconstruction".to_string()),
+    ];
     if dims > 1 {
         entries.extend((0..dims).map(|d| (Mark::Line(dim_color(d)), format!("dim {}", d + 1))));
     }
@@ -86,7 +131,10 @@ pub fn key<DB: DrawingBackend>(area: &Area<DB>, skills: usize, dims: usize) -> P
     style::legend(area, right, &entries)
 }
 
-fn legend_width<DB: DrawingBackend>(area: &Area<DB>, entries: &[(Mark, String)]) -> Result<i32, style::DrawError> {
+fn legend_width<DB: DrawingBackend>(
+    area: &Area<DB>,
+    entries: &[(Mark, String)],
+) -> Result<i32, style::DrawError> {
     let mut w = 0;
     for (_, label) in entries {
         w += 42 + area.estimate_text_size(label, &font(size::LABEL))?.0 as i32 + 30;
@@ -107,7 +155,13 @@ fn row_panels<DB: DrawingBackend>(left: &Area<DB>, right: &Area<DB>, job: &JobFi
     }
     let dims = job.dim();
     for (d, panel) in right.split_evenly((1, dims)).iter().enumerate() {
-        library_panel(panel, &job.library, d, &format!("dim {}", d + 1), Labels { x: true, y: d == 0 })?;
+        library_panel(
+            panel,
+            &job.library,
+            d,
+            &format!("dim {}", d + 1),
+            Labels { x: true, y: d == 0 },
+        )?;
     }
     Ok(())
 }
@@ -118,28 +172,58 @@ impl Render for Fig3 {
         let (top, rest) = root.split_vertically(52);
         let (heads, rest) = rest.split_vertically(44);
         let (body, foot) = rest.split_vertically(h - 52 - 44 - style::FOOT);
-        let jobs: Vec<&JobFiles> = self.rows.iter().filter_map(|r| r.data.as_ref().and_then(|d| d.1.as_ref())).collect();
+        let jobs: Vec<&JobFiles> = self
+            .rows
+            .iter()
+            .filter_map(|r| r.data.as_ref().and_then(|d| d.1.as_ref()))
+            .collect();
         let skills = jobs.iter().map(|j| j.library.skills()).max().unwrap_or(0);
         let dims = jobs.iter().map(|j| j.dim()).max().unwrap_or(1);
         key(&top, skills, dims)?;
         let split = (w as f64 * 0.6) as u32;
         let (ha, hb) = heads.split_horizontally(split);
         style::panel_letter(&ha, "A")?;
-        style::text(&ha, "test trajectories and their segmentation", (52, 26), font(size::ROW), (HPos::Left, VPos::Center))?;
+        style::text(
+            &ha,
+            "test trajectories and their segmentation",
+            (52, 26),
+            font(size::ROW),
+            (HPos::Left, VPos::Center),
+        )?;
         style::panel_letter(&hb, "B")?;
-        style::text(&hb, "skill library, one panel per dimension", (52, 26), font(size::ROW), (HPos::Left, VPos::Center))?;
+        style::text(
+            &hb,
+            "skill library, one panel per dimension",
+            (52, 26),
+            font(size::ROW),
+            (HPos::Left, VPos::Center),
+        )?;
         let n = self.rows.len();
         for (area, row) in body.split_evenly((n, 1)).iter().zip(&self.rows) {
             let (head, panels) = area.split_vertically(34);
             let (left, right) = panels.split_horizontally(split);
             match &row.data {
                 Some((r, Some(job))) => {
-                    style::heading(&head, row.slot.title, &format!("{} · {} · example run {}", row.spec, r.profile(), short(&job.id)), 12)?;
+                    style::heading(
+                        &head,
+                        row.slot.title,
+                        &format!(
+                            "{} · {} · example run {}",
+                            row.spec,
+                            r.profile(),
+                            short(&job.id)
+                        ),
+                        12,
+                    )?;
                     row_panels(&left, &right, job)?;
                 }
                 _ => {
                     style::heading(&head, row.slot.title, "", 12)?;
-                    style::not_yet_run(&panels, "not yet run", &format!("skid run experiments/{}.yaml", row.spec))?;
+                    style::not_yet_run(
+                        &panels,
+                        "not yet run",
+                        &format!("skid run experiments/{}.yaml", row.spec),
+                    )?;
                 }
             }
         }

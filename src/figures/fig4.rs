@@ -21,7 +21,10 @@ pub struct Fig4 {
 impl Fig4 {
     pub fn load(sources: &Sources) -> Result<Self, FigureError> {
         let rows = Row::load_all(Figure::Fig4, sources, true)?;
-        let missing = rows.iter().filter_map(|r| r.missing_note(sources)).collect();
+        let missing = rows
+            .iter()
+            .filter_map(|r| r.missing_note(sources))
+            .collect();
         Ok(Self { rows, missing })
     }
 }
@@ -44,33 +47,75 @@ pub fn most_used(job: &JobFiles, n: usize) -> Vec<usize> {
 
 /// Skill `first` on steps 0..L, then each skill j on L..2L with opacity
 /// p(j | first) / max_j p(j | first), so the likeliest successor is opaque.
-fn sequencing_panel<DB: DrawingBackend>(area: &Area<DB>, job: &JobFiles, first: usize, y_label: bool) -> Plot {
+fn sequencing_panel<DB: DrawingBackend>(
+    area: &Area<DB>,
+    job: &JobFiles,
+    first: usize,
+    y_label: bool,
+) -> Plot {
     let lib = &job.library;
     let l = lib.steps;
     let p = &job.conditioning.layer[first];
     let top = p.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
-    let (lo, hi) = style::extent((0..lib.skills()).flat_map(|k| lib.series(k, 0)).map(|q| q.1)).unwrap_or((0.0, 1.0));
+    let (lo, hi) = style::extent(
+        (0..lib.skills())
+            .flat_map(|k| lib.series(k, 0))
+            .map(|q| q.1),
+    )
+    .unwrap_or((0.0, 1.0));
     let title = format!("skill {} then p(next | {}), dim 1", first + 1, first + 1);
-    let axes = Axes { x: 0.0..(2 * l - 1) as f64, y: style::padded(lo, hi, 0.08), x_desc: "step", y_desc: if y_label { "position" } else { "" }, title: Some(&title), x_ticks: true };
+    let axes = Axes {
+        x: 0.0..(2 * l - 1) as f64,
+        y: style::padded(lo, hi, 0.08),
+        x_desc: "step",
+        y_desc: if y_label { "position" } else { "" },
+        title: Some(&title),
+        x_ticks: true,
+    };
     let mut c = style::chart(area, &axes)?;
-    let shift = |v: Vec<(f64, f64)>| v.into_iter().map(|(x, y)| (x + l as f64, y)).collect::<Vec<_>>();
+    let shift = |v: Vec<(f64, f64)>| {
+        v.into_iter()
+            .map(|(x, y)| (x + l as f64, y))
+            .collect::<Vec<_>>()
+    };
     // Least likely first, so the likely successors are drawn on top.
     let mut next: Vec<usize> = (0..lib.skills()).collect();
     next.sort_by(|&a, &b| p[a].total_cmp(&p[b]));
     for j in next {
         let alpha = (p[j] / top).clamp(0.0, 1.0);
-        c.draw_series(LineSeries::new(shift(lib.series(j, 0)), skill_color(j).mix(alpha).stroke_width(3)))?;
+        style::polyline(
+            &mut c,
+            &shift(lib.series(j, 0)),
+            skill_color(j).mix(alpha).stroke_width(3),
+        )?;
     }
-    c.draw_series(LineSeries::new(lib.series(first, 0), skill_color(first).stroke_width(4)))?;
-    c.draw_series(std::iter::once(PathElement::new(vec![(l as f64 - 0.5, lo), (l as f64 - 0.5, hi)], style::MUTED.mix(0.6).stroke_width(1))))?;
+    style::polyline(
+        &mut c,
+        &lib.series(first, 0),
+        skill_color(first).stroke_width(4),
+    )?;
+    c.draw_series(std::iter::once(PathElement::new(
+        vec![(l as f64 - 0.5, lo), (l as f64 - 0.5, hi)],
+        style::MUTED.mix(0.6).stroke_width(1),
+    )))?;
     Ok(())
 }
 
 /// A matrix heatmap with its colour bar to the right.
 fn matrix_panel<DB: DrawingBackend>(area: &Area<DB>, m: &[Vec<f64>], title: &str) -> Plot {
-    let vmax = m.iter().flatten().copied().filter(|v| v.is_finite()).fold(0.0, f64::max).max(1e-9);
-    let (w, _) = area.dim_in_pixel();
-    let (map, bar) = area.split_horizontally(w.saturating_sub(120));
+    let vmax = m
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max)
+        .max(1e-9);
+    // Square cells: the map's plotting area is as wide as it is high (its label
+    // areas take about 92 px across and 110 px down).
+    let (w, h) = area.dim_in_pixel();
+    let map_w = (h.saturating_sub(110) + 92).min(w.saturating_sub(120));
+    let (map, rest) = area.split_horizontally(map_w);
+    let (bar, _) = rest.split_horizontally(120);
     style::heatmap(&map, m, vmax, title)?;
     let (_, bar) = bar.split_vertically(30);
     let (bar, _) = bar.split_vertically(bar.dim_in_pixel().1.saturating_sub(64));
@@ -79,12 +124,21 @@ fn matrix_panel<DB: DrawingBackend>(area: &Area<DB>, m: &[Vec<f64>], title: &str
 
 fn row_panels<DB: DrawingBackend>(area: &Area<DB>, job: &JobFiles, split: u32) -> Plot {
     let (a, b) = area.split_horizontally(split);
-    for (i, (panel, first)) in a.split_evenly((1, 2)).iter().zip(most_used(job, 2)).enumerate() {
+    for (i, (panel, first)) in a
+        .split_evenly((1, 2))
+        .iter()
+        .zip(most_used(job, 2))
+        .enumerate()
+    {
         sequencing_panel(panel, job, first, i == 0)?;
     }
     let halves = b.split_evenly((1, 2));
     matrix_panel(&halves[0], &job.conditioning.layer, "layer p(j | i)")?;
-    matrix_panel(&halves[1], &job.conditioning.empirical, "empirical, test segmentations")
+    matrix_panel(
+        &halves[1],
+        &job.conditioning.empirical,
+        "empirical, test segmentations",
+    )
 }
 
 impl Render for Fig4 {
@@ -95,19 +149,49 @@ impl Render for Fig4 {
         let split = (w as f64 * 0.5) as u32;
         let (ha, hb) = heads.split_horizontally(split);
         style::panel_letter(&ha, "A")?;
-        style::text(&ha, "sequencing: opacity ∝ p(next | previous)", (52, 28), font(size::ROW), (HPos::Left, VPos::Center))?;
+        style::text(
+            &ha,
+            "sequencing: opacity ∝ p(next | previous)",
+            (52, 28),
+            font(size::ROW),
+            (HPos::Left, VPos::Center),
+        )?;
         style::panel_letter(&hb, "B")?;
-        style::text(&hb, "conditioning, row i = previous skill, column j = next", (52, 28), font(size::ROW), (HPos::Left, VPos::Center))?;
-        for (area, row) in body.split_evenly((self.rows.len(), 1)).iter().zip(&self.rows) {
+        style::text(
+            &hb,
+            "conditioning, row i = previous skill, column j = next",
+            (52, 28),
+            font(size::ROW),
+            (HPos::Left, VPos::Center),
+        )?;
+        for (area, row) in body
+            .split_evenly((self.rows.len(), 1))
+            .iter()
+            .zip(&self.rows)
+        {
             let (head, panels) = area.split_vertically(34);
             match &row.data {
                 Some((r, Some(job))) => {
-                    style::heading(&head, row.slot.title, &format!("{} · {} · example run {}", row.spec, r.profile(), short(&job.id)), 12)?;
+                    style::heading(
+                        &head,
+                        row.slot.title,
+                        &format!(
+                            "{} · {} · example run {}",
+                            row.spec,
+                            r.profile(),
+                            short(&job.id)
+                        ),
+                        12,
+                    )?;
                     row_panels(&panels, job, split)?;
                 }
                 _ => {
                     style::heading(&head, row.slot.title, "", 12)?;
-                    style::not_yet_run(&panels, "not yet run", &format!("skid run experiments/{}.yaml", row.spec))?;
+                    style::not_yet_run(
+                        &panels,
+                        "not yet run",
+                        &format!("skid run experiments/{}.yaml", row.spec),
+                    )?;
                 }
             }
         }

@@ -6,7 +6,9 @@
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
-use super::style::{self, font, quantile, size, Area, Axes, BoxStats, Chart, Mark, Plot, TEST, TRAIN};
+use super::style::{
+    self, font, quantile, size, Area, Axes, BoxStats, Chart, Mark, Plot, TEST, TRAIN,
+};
 use super::{caption, Figure, FigureError, Render, Row, Sources};
 
 /// The box plot's colour; the mean line is black, as in the paper.
@@ -31,12 +33,27 @@ impl Fig6 {
         let mut stats = Vec::new();
         for row in &rows {
             stats.push(match &row.data {
-                Some((r, _)) => Some(Stats { max_train: r.per_run_max("train_ll")?, max_test: r.per_run_max("test_ll")?, missed: r.per_run("final.missed_skills")?.into_iter().filter(|v| v.is_finite()).collect() }),
+                Some((r, _)) => Some(Stats {
+                    max_train: r.per_run_max("train_ll")?,
+                    max_test: r.per_run_max("test_ll")?,
+                    missed: r
+                        .per_run("final.missed_skills")?
+                        .into_iter()
+                        .filter(|v| v.is_finite())
+                        .collect(),
+                }),
                 None => None,
             });
         }
-        let missing = rows.iter().filter_map(|r| r.missing_note(sources)).collect();
-        Ok(Self { rows, stats, missing })
+        let missing = rows
+            .iter()
+            .filter_map(|r| r.missing_note(sources))
+            .collect();
+        Ok(Self {
+            rows,
+            stats,
+            missing,
+        })
     }
 }
 
@@ -47,17 +64,37 @@ fn categories<DB: DrawingBackend>(c: &Chart<DB>, area: &Area<DB>, rows: &[Row], 
         let (x, py) = c.backend_coord(&(i as f64, y));
         let (x, py) = (x - base.0, py - base.1);
         let mut parts = row.slot.title.splitn(2, " (");
-        let (name, note) = (parts.next().unwrap_or_default(), parts.next().map(|n| format!("({n}"))); // "2-D HRI" / "(stand-in)"
-        style::text(area, name, (x, py + 8), font(size::TICK), (HPos::Center, VPos::Top))?;
+        let (name, note) = (
+            parts.next().unwrap_or_default(),
+            parts.next().map(|n| format!("({n}")),
+        ); // "2-D HRI" / "(stand-in)"
+        style::text(
+            area,
+            name,
+            (x, py + 8),
+            font(size::TICK),
+            (HPos::Center, VPos::Top),
+        )?;
         if let Some(n) = note {
-            style::text(area, &n, (x, py + 32), font(size::TICK - 2.0).color(&style::MUTED), (HPos::Center, VPos::Top))?;
+            style::text(
+                area,
+                &n,
+                (x, py + 32),
+                font(size::TICK - 2.0).color(&style::MUTED),
+                (HPos::Center, VPos::Top),
+            )?;
         }
     }
     Ok(())
 }
 
 /// Median marker with interquartile whiskers at `x`.
-fn median_iqr<DB: DrawingBackend>(c: &mut Chart<DB>, x: f64, values: &[f64], color: RGBColor) -> Plot {
+fn median_iqr<DB: DrawingBackend>(
+    c: &mut Chart<DB>,
+    x: f64,
+    values: &[f64],
+    color: RGBColor,
+) -> Plot {
     let mut v: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
     if v.is_empty() {
         return Ok(());
@@ -65,27 +102,57 @@ fn median_iqr<DB: DrawingBackend>(c: &mut Chart<DB>, x: f64, values: &[f64], col
     v.sort_by(f64::total_cmp);
     let (q1, q2, q3) = (quantile(&v, 0.25), quantile(&v, 0.5), quantile(&v, 0.75));
     let line = color.stroke_width(3);
-    c.draw_series(std::iter::once(PathElement::new(vec![(x, q1), (x, q3)], line)))?;
+    c.draw_series(std::iter::once(PathElement::new(
+        vec![(x, q1), (x, q3)],
+        line,
+    )))?;
     for q in [q1, q3] {
-        c.draw_series(std::iter::once(PathElement::new(vec![(x - 0.06, q), (x + 0.06, q)], line)))?;
+        c.draw_series(std::iter::once(PathElement::new(
+            vec![(x - 0.06, q), (x + 0.06, q)],
+            line,
+        )))?;
     }
     c.draw_series(std::iter::once(Circle::new((x, q2), 8, color.filled())))?;
     Ok(())
 }
 
 fn not_run<DB: DrawingBackend>(c: &mut Chart<DB>, x: f64, y: f64) -> Plot {
-    c.draw_series(std::iter::once(Text::new("not yet run", (x, y), font(size::TICK).color(&style::MUTED).pos(plotters::style::text_anchor::Pos::new(HPos::Center, VPos::Center)))))?;
+    c.draw_series(std::iter::once(Text::new(
+        "not yet run",
+        (x, y),
+        font(size::TICK)
+            .color(&style::MUTED)
+            .pos(plotters::style::text_anchor::Pos::new(
+                HPos::Center,
+                VPos::Center,
+            )),
+    )))?;
     Ok(())
 }
 
 impl Fig6 {
     fn max_ll<DB: DrawingBackend>(&self, area: &Area<DB>) -> Plot {
-        let all = self.stats.iter().flatten().flat_map(|s| s.max_train.iter().chain(&s.max_test)).copied();
+        let all = self
+            .stats
+            .iter()
+            .flatten()
+            .flat_map(|s| s.max_train.iter().chain(&s.max_test))
+            .copied();
         let (lo, hi) = style::extent(all).unwrap_or((0.0, 1.0));
         let y = style::padded(lo, hi, 0.1);
         let n = self.rows.len() as f64;
         let (plot, _) = area.split_vertically(area.dim_in_pixel().1 - 60);
-        let mut c = style::chart(&plot, &Axes { x: -0.5..n - 0.5, y: y.clone(), x_desc: "", y_desc: "max log-likelihood (nats / trajectory)", title: None, x_ticks: false })?;
+        let mut c = style::chart(
+            &plot,
+            &Axes {
+                x: -0.5..n - 0.5,
+                y: y.clone(),
+                x_desc: "",
+                y_desc: "max log-likelihood (nats / trajectory)",
+                title: None,
+                x_ticks: false,
+            },
+        )?;
         for (i, s) in self.stats.iter().enumerate() {
             match s {
                 Some(s) => {
@@ -99,14 +166,33 @@ impl Fig6 {
     }
 
     fn missed<DB: DrawingBackend>(&self, area: &Area<DB>) -> Plot {
-        let top = self.stats.iter().flatten().flat_map(|s| s.missed.iter()).copied().fold(1.0, f64::max);
+        let top = self
+            .stats
+            .iter()
+            .flatten()
+            .flat_map(|s| s.missed.iter())
+            .copied()
+            .fold(1.0, f64::max);
         let y = -0.6..top + 1.2;
         let n = self.rows.len() as f64;
         let (plot, _) = area.split_vertically(area.dim_in_pixel().1 - 60);
-        let mut c = style::chart(&plot, &Axes { x: -0.5..n - 0.5, y: y.clone(), x_desc: "", y_desc: "missed skills", title: None, x_ticks: false })?;
+        let mut c = style::chart(
+            &plot,
+            &Axes {
+                x: -0.5..n - 0.5,
+                y: y.clone(),
+                x_desc: "",
+                y_desc: "missed skills",
+                title: None,
+                x_ticks: false,
+            },
+        )?;
         for (i, s) in self.stats.iter().enumerate() {
             let x = i as f64;
-            match s.as_ref().and_then(|s| BoxStats::of(&s.missed).map(|b| (s, b))) {
+            match s
+                .as_ref()
+                .and_then(|s| BoxStats::of(&s.missed).map(|b| (s, b)))
+            {
                 Some((s, b)) => {
                     style::violin(&mut c, x, 0.36, &s.missed, y.clone(), 0.35, TEST)?;
                     style::box_plot(&mut c, x, 0.12, &b, BOX)?;
@@ -125,13 +211,41 @@ impl Render for Fig6 {
         let (body, foot) = rest.split_vertically(h - 56 - style::FOOT);
         let (ta, tb) = top.split_horizontally(h_w / 2);
         style::panel_letter(&ta, "a")?;
-        style::legend(&ta, 50, &[(Mark::Line(TRAIN), "train".into()), (Mark::Line(TEST), "test".into()), (Mark::Swatch(style::MUTED, 0.0), "● median, bars: interquartile range".into())])?;
+        style::legend(
+            &ta,
+            50,
+            &[
+                (Mark::Line(TRAIN), "train".into()),
+                (Mark::Line(TEST), "test".into()),
+                (
+                    Mark::Swatch(style::MUTED, 0.0),
+                    "● median, bars: interquartile range".into(),
+                ),
+            ],
+        )?;
         style::panel_letter(&tb, "b")?;
-        style::legend(&tb, 50, &[(Mark::Swatch(TEST, 0.25), "density".into()), (Mark::Line(BOX), "box: IQR, whiskers 1.5 IQR, × outliers".into()), (Mark::Line(BLACK), "mean".into())])?;
+        style::legend(
+            &tb,
+            50,
+            &[
+                (Mark::Swatch(TEST, 0.25), "density".into()),
+                (
+                    Mark::Line(BOX),
+                    "box: IQR, whiskers 1.5 IQR, × outliers".into(),
+                ),
+                (Mark::Line(BLACK), "mean".into()),
+            ],
+        )?;
         let halves = body.split_evenly((1, 2));
         self.max_ll(&halves[0])?;
         self.missed(&halves[1])?;
-        style::caption_line(&foot, &format!("{} · (a) maximum over each run's evaluations · (b) at the last evaluation", caption(&self.rows, false)))
+        style::caption_line(
+            &foot,
+            &format!(
+                "{} · (a) maximum over each run's evaluations · (b) at the last evaluation",
+                caption(&self.rows, false)
+            ),
+        )
     }
 
     fn missing(&self) -> Vec<String> {

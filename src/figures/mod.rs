@@ -15,8 +15,8 @@ mod fig3;
 mod fig4;
 mod fig5;
 mod fig6;
-// mod fig7;
-// mod fig8;
+mod fig7;
+mod fig8;
 pub mod style;
 
 use std::collections::BTreeMap;
@@ -48,7 +48,14 @@ pub enum Figure {
 }
 
 impl Figure {
-    pub const ALL: [Figure; 6] = [Figure::Fig3, Figure::Fig4, Figure::Fig5, Figure::Fig6, Figure::Fig7, Figure::Fig8];
+    pub const ALL: [Figure; 6] = [
+        Figure::Fig3,
+        Figure::Fig4,
+        Figure::Fig5,
+        Figure::Fig6,
+        Figure::Fig7,
+        Figure::Fig8,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -65,7 +72,7 @@ impl Figure {
     pub fn size(self) -> (u32, u32) {
         match self {
             Figure::Fig3 => (1800, 1360),
-            Figure::Fig4 => (1800, 1360),
+            Figure::Fig4 => (1800, 1640),
             Figure::Fig5 => (1500, 1120),
             Figure::Fig6 => (1500, 640),
             Figure::Fig7 => (1800, 1400),
@@ -92,7 +99,10 @@ impl fmt::Display for Figure {
 impl FromStr for Figure {
     type Err = FigureError;
     fn from_str(s: &str) -> Result<Self, FigureError> {
-        Figure::ALL.into_iter().find(|f| f.name() == s).ok_or_else(|| FigureError::Unknown(s.to_string()))
+        Figure::ALL
+            .into_iter()
+            .find(|f| f.name() == s)
+            .ok_or_else(|| FigureError::Unknown(s.to_string()))
     }
 }
 
@@ -108,14 +118,41 @@ pub struct Slot {
 
 /// The paper's four data sets (Sec. III), in its order.
 pub const DATA_SETS: [Slot; 4] = [
-    Slot { spec: "synthetic-1d", title: "1-D synthetic", stand_in: false },
-    Slot { spec: "synthetic-3d", title: "3-D synthetic", stand_in: false },
-    Slot { spec: "hri-2d-standin", title: "2-D HRI (stand-in)", stand_in: true },
-    Slot { spec: "teaching-2d-standin", title: "2-D teaching (stand-in)", stand_in: true },
+    Slot {
+        spec: "synthetic-1d",
+        title: "1-D synthetic",
+        stand_in: false,
+    },
+    Slot {
+        spec: "synthetic-3d",
+        title: "3-D synthetic",
+        stand_in: false,
+    },
+    Slot {
+        spec: "hri-2d-standin",
+        title: "2-D HRI (stand-in)",
+        stand_in: true,
+    },
+    Slot {
+        spec: "teaching-2d-standin",
+        title: "2-D teaching (stand-in)",
+        stand_in: true,
+    },
 ];
 
 /// Fig. 7's two 1-D studies: the library size S, and continuous learning.
-pub const STUDIES: [Slot; 2] = [Slot { spec: "s-sweep", title: "library size S", stand_in: false }, Slot { spec: "continuous", title: "continuous learning", stand_in: false }];
+pub const STUDIES: [Slot; 2] = [
+    Slot {
+        spec: "s-sweep",
+        title: "library size S",
+        stand_in: false,
+    },
+    Slot {
+        spec: "continuous",
+        title: "continuous learning",
+        stand_in: false,
+    },
+];
 
 /// Where the results are, and which spec fills each slot (default: the slot's own).
 #[derive(Clone, Debug)]
@@ -127,17 +164,27 @@ pub struct Sources {
 
 impl Sources {
     pub fn new(results: &Path) -> Self {
-        Self { results: results.to_path_buf(), overrides: BTreeMap::new() }
+        Self {
+            results: results.to_path_buf(),
+            overrides: BTreeMap::new(),
+        }
     }
 
     /// The spec read for `slot`.
     pub fn spec(&self, slot: &Slot) -> String {
-        self.overrides.get(slot.spec).cloned().unwrap_or_else(|| slot.spec.to_string())
+        self.overrides
+            .get(slot.spec)
+            .cloned()
+            .unwrap_or_else(|| slot.spec.to_string())
     }
 
     /// The commands that make the results of `spec`.
     pub fn make_command(&self, spec: &str) -> String {
-        let at = if self.results == Path::new("results") { String::new() } else { format!(" --results {}", self.results.display()) };
+        let at = if self.results == Path::new("results") {
+            String::new()
+        } else {
+            format!(" --results {}", self.results.display())
+        };
         format!("`skid run experiments/{spec}.yaml{at}` then `skid collect experiments/{spec}.yaml{at}`")
     }
 
@@ -151,22 +198,37 @@ impl Sources {
 pub enum FigureError {
     #[error("unknown figure `{0}`: use one of fig3, fig4, fig5, fig6, fig7, fig8 or all")]
     Unknown(String),
-    #[error("{figure}: no collected results of spec `{spec}` in {}; make them with {command}", results.display())]
-    NoResults { figure: Figure, spec: String, results: PathBuf, command: String },
+    #[error("{figure}: no collected results in {} for `{spec}`; make them with {command}", results.display())]
+    NoResults {
+        figure: Figure,
+        spec: String,
+        results: PathBuf,
+        command: String,
+    },
     #[error("{figure}: {reason}")]
     NotDrawable { figure: Figure, reason: String },
     #[error("reading {}: {reason}; {fix}", path.display())]
-    Read { path: PathBuf, reason: String, fix: String },
+    Read {
+        path: PathBuf,
+        reason: String,
+        fix: String,
+    },
     #[error("{figure}: drawing failed: {source}")]
     Draw { figure: Figure, source: DrawError },
     #[error("writing {}: {source}", path.display())]
-    Write { path: PathBuf, source: std::io::Error },
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
 }
 
 impl FigureError {
     /// True if the figure was left out for missing or unsuitable data, not a failure.
     pub fn is_skip(&self) -> bool {
-        matches!(self, FigureError::NoResults { .. } | FigureError::NotDrawable { .. })
+        matches!(
+            self,
+            FigureError::NoResults { .. } | FigureError::NotDrawable { .. }
+        )
     }
 }
 
@@ -195,7 +257,8 @@ pub fn draw(figure: Figure, sources: &Sources, out: &Path) -> Result<Drawn, Figu
         Figure::Fig4 => emit(figure, &fig4::Fig4::load(sources)?, out),
         Figure::Fig5 => emit(figure, &fig5::Fig5::load(sources)?, out),
         Figure::Fig6 => emit(figure, &fig6::Fig6::load(sources)?, out),
-        _ => Err(FigureError::NotDrawable { figure, reason: "not yet written".into() }),
+        Figure::Fig7 => emit(figure, &fig7::Fig7::load(sources)?, out),
+        Figure::Fig8 => emit(figure, &fig8::Fig8::load(sources)?, out),
     }
 }
 
@@ -215,11 +278,30 @@ fn emit(figure: Figure, fig: &impl Render, out: &Path) -> Result<Drawn, FigureEr
     }
     let png_path = out.join(format!("{figure}.png"));
     let svg_path = out.join(format!("{figure}.svg"));
-    let write = |path: &Path, bytes: &[u8]| write_atomic(path, bytes).map_err(|source| FigureError::Write { path: path.to_path_buf(), source });
-    std::fs::create_dir_all(out).map_err(|source| FigureError::Write { path: out.to_path_buf(), source })?;
-    write(&png_path, &encode_png(&rgb, w, h).map_err(|e| FigureError::Write { path: png_path.clone(), source: std::io::Error::other(e) })?)?;
+    let write = |path: &Path, bytes: &[u8]| {
+        write_atomic(path, bytes).map_err(|source| FigureError::Write {
+            path: path.to_path_buf(),
+            source,
+        })
+    };
+    std::fs::create_dir_all(out).map_err(|source| FigureError::Write {
+        path: out.to_path_buf(),
+        source,
+    })?;
+    write(
+        &png_path,
+        &encode_png(&rgb, w, h).map_err(|e| FigureError::Write {
+            path: png_path.clone(),
+            source: std::io::Error::other(e),
+        })?,
+    )?;
     write(&svg_path, svg.as_bytes())?;
-    Ok(Drawn { figure, png: png_path, svg: svg_path, missing: fig.missing() })
+    Ok(Drawn {
+        figure,
+        png: png_path,
+        svg: svg_path,
+        missing: fig.missing(),
+    })
 }
 
 fn render_on<DB: DrawingBackend>(fig: &impl Render, root: &Area<DB>) -> Plot {
@@ -253,36 +335,75 @@ pub(crate) struct Row {
 impl Row {
     /// Loads every slot of `figure`; `with_job` also reads the representative job.
     /// Fails with [`FigureError::NoResults`] if no slot has results.
-    fn load_all(figure: Figure, sources: &Sources, with_job: bool) -> Result<Vec<Row>, FigureError> {
+    fn load_all(
+        figure: Figure,
+        sources: &Sources,
+        with_job: bool,
+    ) -> Result<Vec<Row>, FigureError> {
         let mut rows = Vec::new();
         for slot in figure.slots() {
             let data = match sources.load(slot)? {
                 Some(r) => {
-                    let job = if with_job { Some(r.job(&r.best_job()?)?) } else { None };
+                    let job = if with_job {
+                        Some(r.job(&r.best_job()?)?)
+                    } else {
+                        None
+                    };
                     Some((r, job))
                 }
                 None => None,
             };
-            rows.push(Row { slot: *slot, spec: sources.spec(slot), data });
+            rows.push(Row {
+                slot: *slot,
+                spec: sources.spec(slot),
+                data,
+            });
         }
         if rows.iter().all(|r| r.data.is_none()) {
             let spec = rows.first().map_or_else(String::new, |r| r.spec.clone());
-            return Err(FigureError::NoResults { figure, command: sources.make_command(&spec), spec: rows.iter().map(|r| r.spec.as_str()).collect::<Vec<_>>().join("`, `"), results: sources.results.clone() });
+            return Err(FigureError::NoResults {
+                figure,
+                command: sources.make_command(&spec),
+                spec: rows
+                    .iter()
+                    .map(|r| r.spec.as_str())
+                    .collect::<Vec<_>>()
+                    .join("`, `"),
+                results: sources.results.clone(),
+            });
         }
         Ok(rows)
     }
 
-    /// "synthetic-1d: 3 runs × 200 iterations" or "… not yet run".
-    fn profile(&self) -> String {
-        let stand_in = if self.slot.stand_in { ", stand-in data" } else { "" };
-        match &self.data {
-            Some((r, _)) => format!("{}: {}{stand_in}", self.spec, r.profile()),
-            None => format!("{}: not yet run", self.spec),
-        }
+    /// "synthetic-1d: 3 runs × 200 iterations" or "… not yet run". The data set
+    /// is named when it is not the spec's name, and stand-in data are labelled.
+    pub(crate) fn profile(&self) -> String {
+        let Some((r, _)) = &self.data else {
+            return format!("{}: not yet run", self.spec);
+        };
+        let data = r.data_name();
+        let stand_in = data
+            .as_deref()
+            .map_or(self.slot.stand_in, |d| d.contains("standin"));
+        let shown = match &data {
+            Some(d) if *d != self.spec => format!("{} ({d} data)", self.spec),
+            _ => self.spec.clone(),
+        };
+        format!(
+            "{shown}: {}{}",
+            r.profile(),
+            if stand_in { ", stand-in data" } else { "" }
+        )
     }
 
     fn missing_note(&self, sources: &Sources) -> Option<String> {
-        self.data.is_none().then(|| format!("{} not yet run: make it with {}", self.slot.title, sources.make_command(&self.spec)))
+        self.data.is_none().then(|| {
+            format!(
+                "{} not yet run: make it with {}",
+                self.slot.title,
+                sources.make_command(&self.spec)
+            )
+        })
     }
 }
 
@@ -290,6 +411,57 @@ impl Row {
 /// example panels come from.
 fn caption(rows: &[Row], examples: bool) -> String {
     let profiles: Vec<String> = rows.iter().map(Row::profile).collect();
-    let tail = if examples { " · examples: the run with the highest best test LL of each data set" } else { "" };
+    let tail = if examples {
+        " · examples: the run with the highest best test LL of each data set"
+    } else {
+        ""
+    };
     format!("Drawn from {}{tail}", profiles.join(" · "))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figures_parse_by_name_and_unknown_names_list_the_choices() {
+        assert_eq!("fig4".parse::<Figure>().unwrap(), Figure::Fig4);
+        assert!(Figure::ALL
+            .iter()
+            .all(|f| f.name().parse::<Figure>().unwrap() == *f));
+        let e = "fig9".parse::<Figure>().unwrap_err().to_string();
+        assert!(
+            e.contains("fig9") && e.contains("fig3") && e.contains("all"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_figure_without_results_is_skipped_with_the_command_that_makes_them() {
+        let tmp = tempfile::tempdir().unwrap();
+        let mut sources = Sources::new(&tmp.path().join("results"));
+        sources
+            .overrides
+            .insert("synthetic-1d".into(), "smoke".into());
+        for figure in Figure::ALL {
+            let e = draw(figure, &sources, &tmp.path().join("figures")).unwrap_err();
+            assert!(e.is_skip(), "{figure}: {e}");
+            let msg = e.to_string();
+            assert!(
+                msg.contains("skid run experiments/") && msg.contains("skid collect experiments/"),
+                "{msg}"
+            );
+        }
+        assert!(
+            !tmp.path().join("figures").exists(),
+            "nothing is written for a skipped figure"
+        );
+        let e = draw(Figure::Fig5, &sources, tmp.path())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`smoke`"),
+            "an override names the spec it reads: {e}"
+        );
+    }
 }

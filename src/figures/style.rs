@@ -93,7 +93,11 @@ pub fn skill_color(k: usize) -> RGBColor {
 }
 
 /// Trajectory dimensions are dark, so they read over the pale skill backgrounds.
-const DIMS: [RGBColor; 3] = [RGBColor(0, 0, 0), RGBColor(20, 60, 150), RGBColor(150, 20, 70)];
+const DIMS: [RGBColor; 3] = [
+    RGBColor(0, 0, 0),
+    RGBColor(20, 60, 150),
+    RGBColor(150, 20, 70),
+];
 
 pub fn dim_color(d: usize) -> RGBColor {
     DIMS[d % DIMS.len()]
@@ -115,7 +119,11 @@ pub fn colormap(t: f64) -> RGBColor {
         (170, 220, 50),
         (253, 231, 37),
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = t * (V.len() - 1) as f64;
     let i = (x.floor() as usize).min(V.len() - 2);
     let f = x - i as f64;
@@ -138,10 +146,13 @@ pub fn padded(lo: f64, hi: f64, frac: f64) -> Range<f64> {
 
 /// The finite minimum and maximum of `values` (None if there is none).
 pub fn extent(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
-    values.into_iter().filter(|v| v.is_finite()).fold(None, |acc, v| match acc {
-        None => Some((v, v)),
-        Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
-    })
+    values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
 }
 
 /// Axis texts and margins of one chart.
@@ -156,13 +167,25 @@ pub struct Axes<'s> {
 }
 
 /// A chart in the house style: light grid, ticks and axis labels in the embedded font.
-pub fn chart<'a, DB: DrawingBackend>(area: &'a Area<DB>, axes: &Axes) -> Result<Chart<'a, DB>, DrawError> {
+pub fn chart<'a, DB: DrawingBackend>(
+    area: &'a Area<DB>,
+    axes: &Axes,
+) -> Result<Chart<'a, DB>, DrawError> {
     let mut b = ChartBuilder::on(area);
-    b.margin(8).margin_right(16).x_label_area_size(if axes.x_desc.is_empty() { 30 } else { 56 }).y_label_area_size(if axes.y_desc.is_empty() { 58 } else { 86 });
+    b.margin(8)
+        .margin_right(16)
+        .x_label_area_size(if axes.x_desc.is_empty() { 30 } else { 56 })
+        .y_label_area_size(if axes.y_desc.is_empty() { 76 } else { 106 });
     if let Some(t) = axes.title {
         b.caption(t, font(size::TITLE));
     }
     let mut c = b.build_cartesian_2d(axes.x.clone(), axes.y.clone())?;
+    // About one x tick per 110 px, so narrow panels do not run their labels together.
+    let x_ticks = if axes.x_ticks {
+        (c.plotting_area().dim_in_pixel().0 as usize / 110).clamp(2, 6)
+    } else {
+        0
+    };
     c.configure_mesh()
         .x_desc(axes.x_desc)
         .y_desc(axes.y_desc)
@@ -170,7 +193,7 @@ pub fn chart<'a, DB: DrawingBackend>(area: &'a Area<DB>, axes: &Axes) -> Result<
         .axis_desc_style(font(size::LABEL))
         .bold_line_style(GRID)
         .light_line_style(TRANSPARENT)
-        .x_labels(if axes.x_ticks { 6 } else { 0 })
+        .x_labels(x_ticks)
         .y_labels(5)
         .x_label_formatter(&|v| tick(*v))
         .y_label_formatter(&|v| tick(*v))
@@ -186,7 +209,10 @@ pub fn tick(v: f64) -> String {
     } else if a >= 10.0 {
         format!("{v:.1}")
     } else {
-        format!("{v:.2}").trim_end_matches('0').trim_end_matches('.').to_string()
+        format!("{v:.2}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_string()
     };
     // A true minus sign, as in print.
     if s == "-0" {
@@ -197,8 +223,18 @@ pub fn tick(v: f64) -> String {
 }
 
 /// Text at a pixel position of `area`, with an anchor.
-pub fn text<DB: DrawingBackend>(area: &Area<DB>, s: &str, at: (i32, i32), style: TextStyle, anchor: (HPos, VPos)) -> Plot {
-    area.draw(&Text::new(s.to_string(), at, style.pos(Pos::new(anchor.0, anchor.1))))?;
+pub fn text<DB: DrawingBackend>(
+    area: &Area<DB>,
+    s: &str,
+    at: (i32, i32),
+    style: TextStyle,
+    anchor: (HPos, VPos),
+) -> Plot {
+    area.draw(&Text::new(
+        s.to_string(),
+        at,
+        style.pos(Pos::new(anchor.0, anchor.1)),
+    ))?;
     Ok(())
 }
 
@@ -206,7 +242,13 @@ pub fn text<DB: DrawingBackend>(area: &Area<DB>, s: &str, at: (i32, i32), style:
 /// embedded font has one weight, so bold is two strokes one pixel apart.
 pub fn panel_letter<DB: DrawingBackend>(area: &Area<DB>, letter: &str) -> Plot {
     for dx in [0, 1] {
-        text(area, letter, (6 + dx, 8), font(size::LETTER), (HPos::Left, VPos::Top))?;
+        text(
+            area,
+            letter,
+            (6 + dx, 8),
+            font(size::LETTER),
+            (HPos::Left, VPos::Top),
+        )?;
     }
     Ok(())
 }
@@ -216,10 +258,22 @@ pub fn heading<DB: DrawingBackend>(area: &Area<DB>, title: &str, note: &str, lef
     let (_, h) = area.dim_in_pixel();
     let y = h as i32 / 2;
     for dx in [0, 1] {
-        text(area, title, (left + dx, y), font(size::ROW), (HPos::Left, VPos::Center))?;
+        text(
+            area,
+            title,
+            (left + dx, y),
+            font(size::ROW),
+            (HPos::Left, VPos::Center),
+        )?;
     }
     let w = area.estimate_text_size(title, &font(size::ROW))?.0 as i32;
-    text(area, note, (left + w + 18, y), font(size::CAPTION).color(&MUTED), (HPos::Left, VPos::Center))
+    text(
+        area,
+        note,
+        (left + w + 18, y),
+        font(size::CAPTION).color(&MUTED),
+        (HPos::Left, VPos::Center),
+    )
 }
 
 /// The small grey caption line at the bottom of every figure; parts joined by
@@ -227,12 +281,19 @@ pub fn heading<DB: DrawingBackend>(area: &Area<DB>, title: &str, note: &str, lef
 pub fn caption_line<DB: DrawingBackend>(area: &Area<DB>, line: &str) -> Plot {
     let (w, h) = area.dim_in_pixel();
     let style = font(size::CAPTION).color(&MUTED);
-    let fits = |s: &str| area.estimate_text_size(s, &style).map(|(tw, _)| tw + 24 <= w);
+    let fits = |s: &str| {
+        area.estimate_text_size(s, &style)
+            .map(|(tw, _)| tw + 24 <= w)
+    };
     let parts: Vec<&str> = line.split(" · ").collect();
     let mut lines = vec![String::new()];
     for p in parts {
         let last = lines.last_mut().expect("one line");
-        let joined = if last.is_empty() { p.to_string() } else { format!("{last} · {p}") };
+        let joined = if last.is_empty() {
+            p.to_string()
+        } else {
+            format!("{last} · {p}")
+        };
         if last.is_empty() || fits(&joined)? {
             *last = joined;
         } else {
@@ -242,7 +303,13 @@ pub fn caption_line<DB: DrawingBackend>(area: &Area<DB>, line: &str) -> Plot {
     let step = size::CAPTION as i32 + 6;
     let y0 = h as i32 / 2 - step * (lines.len() as i32 - 1) / 2;
     for (i, l) in lines.iter().enumerate() {
-        text(area, l, (12, y0 + step * i as i32), style.clone(), (HPos::Left, VPos::Center))?;
+        text(
+            area,
+            l,
+            (12, y0 + step * i as i32),
+            style.clone(),
+            (HPos::Left, VPos::Center),
+        )?;
     }
     Ok(())
 }
@@ -251,9 +318,24 @@ pub fn caption_line<DB: DrawingBackend>(area: &Area<DB>, line: &str) -> Plot {
 pub fn not_yet_run<DB: DrawingBackend>(area: &Area<DB>, what: &str, hint: &str) -> Plot {
     let (w, h) = area.dim_in_pixel();
     let (w, h) = (w as i32, h as i32);
-    area.draw(&Rectangle::new([(8, 8), (w - 8, h - 8)], ShapeStyle::from(&GRID).stroke_width(2)))?;
-    text(area, what, (w / 2, h / 2 - 16), font(size::NOTE).color(&MUTED), (HPos::Center, VPos::Center))?;
-    text(area, hint, (w / 2, h / 2 + 16), font(size::CAPTION).color(&MUTED), (HPos::Center, VPos::Center))
+    area.draw(&Rectangle::new(
+        [(8, 8), (w - 8, h - 8)],
+        ShapeStyle::from(&GRID).stroke_width(2),
+    ))?;
+    text(
+        area,
+        what,
+        (w / 2, h / 2 - 16),
+        font(size::NOTE).color(&MUTED),
+        (HPos::Center, VPos::Center),
+    )?;
+    text(
+        area,
+        hint,
+        (w / 2, h / 2 + 16),
+        font(size::CAPTION).color(&MUTED),
+        (HPos::Center, VPos::Center),
+    )
 }
 
 /// How a legend entry is drawn.
@@ -271,15 +353,30 @@ pub fn legend<DB: DrawingBackend>(area: &Area<DB>, left: i32, entries: &[(Mark, 
     let mut x = left;
     for (mark, label) in entries {
         match mark {
-            Mark::Line(c) => area.draw(&PathElement::new(vec![(x, y), (x + 34, y)], c.stroke_width(3)))?,
+            Mark::Line(c) => area.draw(&PathElement::new(
+                vec![(x, y), (x + 34, y)],
+                c.stroke_width(3),
+            ))?,
             Mark::Dashed(c) => {
                 for s in [0, 14, 28] {
-                    area.draw(&PathElement::new(vec![(x + s, y), (x + s + 7, y)], c.stroke_width(3)))?;
+                    area.draw(&PathElement::new(
+                        vec![(x + s, y), (x + s + 7, y)],
+                        c.stroke_width(3),
+                    ))?;
                 }
             }
-            Mark::Swatch(c, a) => area.draw(&Rectangle::new([(x + 8, y - 9), (x + 26, y + 9)], c.mix(*a).filled()))?,
+            Mark::Swatch(c, a) => area.draw(&Rectangle::new(
+                [(x + 8, y - 9), (x + 26, y + 9)],
+                c.mix(*a).filled(),
+            ))?,
         }
-        text(area, label, (x + 42, y), font(size::LABEL), (HPos::Left, VPos::Center))?;
+        text(
+            area,
+            label,
+            (x + 42, y),
+            font(size::LABEL),
+            (HPos::Left, VPos::Center),
+        )?;
         x += 42 + area.estimate_text_size(label, &font(size::LABEL))?.0 as i32 + 30;
     }
     Ok(())
@@ -290,13 +387,25 @@ pub fn legend<DB: DrawingBackend>(area: &Area<DB>, left: i32, entries: &[(Mark, 
 pub fn skill_key<DB: DrawingBackend>(area: &Area<DB>, left: i32, skills: usize) -> Plot {
     let (_, h) = area.dim_in_pixel();
     let y = h as i32 / 2;
-    text(area, "skills", (left, y), font(size::LABEL), (HPos::Left, VPos::Center))?;
+    text(
+        area,
+        "skills",
+        (left, y),
+        font(size::LABEL),
+        (HPos::Left, VPos::Center),
+    )?;
     let mut x = left + area.estimate_text_size("skills", &font(size::LABEL))?.0 as i32 + 14;
     for k in 0..skills {
         let c = skill_color(k);
         area.draw(&Rectangle::new([(x, y - 15), (x + 32, y + 15)], c.filled()))?;
         let ink = if luminance(c) > 0.55 { BLACK } else { WHITE };
-        text(area, &format!("{}", k + 1), (x + 16, y), font(size::TICK).color(&ink), (HPos::Center, VPos::Center))?;
+        text(
+            area,
+            &format!("{}", k + 1),
+            (x + 16, y),
+            font(size::TICK).color(&ink),
+            (HPos::Center, VPos::Center),
+        )?;
         x += 36;
     }
     Ok(())
@@ -329,36 +438,103 @@ pub fn draw_band<DB: DrawingBackend>(chart: &mut Chart<DB>, band: &Band, color: 
     for (lo, hi, alpha) in [(&band.q05, &band.q95, 0.15), (&band.q25, &band.q75, 0.3)] {
         let mut pts: Vec<(f64, f64)> = band.x.iter().copied().zip(hi.iter().copied()).collect();
         pts.extend(band.x.iter().copied().zip(lo.iter().copied()).rev());
-        chart.draw_series(std::iter::once(Polygon::new(pts, color.mix(alpha).filled())))?;
+        chart.draw_series(std::iter::once(Polygon::new(
+            pts,
+            color.mix(alpha).filled(),
+        )))?;
     }
-    chart.draw_series(LineSeries::new(band.x.iter().copied().zip(band.q50.iter().copied()), color.stroke_width(3)))?;
-    Ok(())
+    let median: Vec<(f64, f64)> = band
+        .x
+        .iter()
+        .copied()
+        .zip(band.q50.iter().copied())
+        .collect();
+    polyline(chart, &median, color.stroke_width(3))
 }
 
 /// Pale rectangles behind a trajectory, one per run of equal `skill` over steps
 /// (Fig. 3 A: "the colour indicates which skill is used for that segment").
-pub fn segment_background<DB: DrawingBackend>(chart: &mut Chart<DB>, skill_per_step: &[usize], y: Range<f64>) -> Plot {
+pub fn segment_background<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    skill_per_step: &[usize],
+    y: Range<f64>,
+) -> Plot {
     let mut start = 0;
     for t in 1..=skill_per_step.len() {
         if t == skill_per_step.len() || skill_per_step[t] != skill_per_step[start] {
             let (x0, x1) = (start as f64 - 0.5, t as f64 - 0.5);
-            let c = skill_color(skill_per_step[start]).mix(BACKGROUND_ALPHA).filled();
-            chart.draw_series(std::iter::once(Rectangle::new([(x0.max(0.0), y.start), (x1, y.end)], c)))?;
+            let c = skill_color(skill_per_step[start])
+                .mix(BACKGROUND_ALPHA)
+                .filled();
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x0.max(0.0), y.start), (x1, y.end)],
+                c,
+            )))?;
             start = t;
         }
     }
     Ok(())
 }
 
+/// A wide polyline without spikes: plotters' bitmap backend joins wide segments
+/// with unlimited miters, so a sharp turn (a noisy, untrained skill) shoots a
+/// spike across the plot. The line is split at turns sharper than 60 degrees
+/// (measured in pixels), and each piece is drawn on its own.
+pub fn polyline<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    pts: &[(f64, f64)],
+    style: ShapeStyle,
+) -> Plot {
+    let px: Vec<(f64, f64)> = pts
+        .iter()
+        .map(|p| chart.backend_coord(p))
+        .map(|(x, y)| (x as f64, y as f64))
+        .collect();
+    let mut start = 0;
+    let mut dir: Option<(f64, f64)> = None;
+    for i in 1..pts.len() {
+        let d = (px[i].0 - px[i - 1].0, px[i].1 - px[i - 1].1);
+        let n = (d.0 * d.0 + d.1 * d.1).sqrt();
+        if n < 0.5 {
+            continue;
+        }
+        let d = (d.0 / n, d.1 / n);
+        if let Some(prev) = dir {
+            if prev.0 * d.0 + prev.1 * d.1 < 0.5 {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    pts[start..i].to_vec(),
+                    style,
+                )))?;
+                start = i - 1;
+            }
+        }
+        dir = Some(d);
+    }
+    chart.draw_series(std::iter::once(PathElement::new(
+        pts[start..].to_vec(),
+        style,
+    )))?;
+    Ok(())
+}
+
 /// A dashed line (reconstructions).
-pub fn dashed<DB: DrawingBackend>(chart: &mut Chart<DB>, pts: Vec<(f64, f64)>, color: RGBColor) -> Plot {
+pub fn dashed<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    pts: Vec<(f64, f64)>,
+    color: RGBColor,
+) -> Plot {
     chart.draw_series(DashedLineSeries::new(pts, 9, 6, color.stroke_width(2)))?;
     Ok(())
 }
 
 /// A vertical colour bar for values in `lo..hi`, ticks on its right.
 pub fn colour_bar<DB: DrawingBackend>(area: &Area<DB>, lo: f64, hi: f64, label: &str) -> Plot {
-    let mut c = ChartBuilder::on(area).margin_top(12).margin_bottom(12).margin_left(2).right_y_label_area_size(82).build_cartesian_2d(0f64..1f64, lo..hi)?;
+    let mut c = ChartBuilder::on(area)
+        .margin_top(12)
+        .margin_bottom(12)
+        .margin_left(2)
+        .right_y_label_area_size(82)
+        .build_cartesian_2d(0f64..1f64, lo..hi)?;
     c.configure_mesh()
         .disable_x_mesh()
         .disable_y_mesh()
@@ -373,25 +549,56 @@ pub fn colour_bar<DB: DrawingBackend>(area: &Area<DB>, lo: f64, hi: f64, label: 
     let step = (hi - lo) / n as f64;
     c.draw_series((0..n).map(|i| {
         let y0 = lo + i as f64 * step;
-        Rectangle::new([(0.0, y0), (1.0, y0 + step)], colormap((i as f64 + 0.5) / n as f64).filled())
+        Rectangle::new(
+            [(0.0, y0), (1.0, y0 + step)],
+            colormap((i as f64 + 0.5) / n as f64).filled(),
+        )
     }))?;
     Ok(())
 }
 
 /// An S×S matrix heatmap, row i = previous skill at the top, column j = next skill,
 /// colours on `0..vmax`; the tick labels carry the skill colours, numbered from 1.
-pub fn heatmap<DB: DrawingBackend>(area: &Area<DB>, m: &[Vec<f64>], vmax: f64, title: &str) -> Plot {
+pub fn heatmap<DB: DrawingBackend>(
+    area: &Area<DB>,
+    m: &[Vec<f64>],
+    vmax: f64,
+    title: &str,
+) -> Plot {
     let s = m.len();
     let sf = s as f64;
-    let mut c = ChartBuilder::on(area).margin(8).caption(title, font(size::TITLE)).x_label_area_size(64).y_label_area_size(76).build_cartesian_2d(0f64..sf, 0f64..sf)?;
-    c.configure_mesh().disable_mesh().x_labels(0).y_labels(0).x_desc("next skill j").y_desc("previous skill i").axis_desc_style(font(size::LABEL)).draw()?;
+    let mut c = ChartBuilder::on(area)
+        .margin(8)
+        .caption(title, font(size::TITLE))
+        .x_label_area_size(64)
+        .y_label_area_size(76)
+        .build_cartesian_2d(0f64..sf, 0f64..sf)?;
+    c.configure_mesh()
+        .disable_mesh()
+        .x_labels(0)
+        .y_labels(0)
+        .x_desc("next skill j")
+        .y_desc("previous skill i")
+        .axis_desc_style(font(size::LABEL))
+        .draw()?;
     // Row i is drawn at y in [S-1-i, S-i), so row 0 sits at the top.
-    c.draw_series((0..s).flat_map(|i| (0..s).map(move |j| (i, j))).map(|(i, j)| {
-        let y = sf - 1.0 - i as f64;
-        Rectangle::new([(j as f64, y), (j as f64 + 1.0, y + 1.0)], colormap(m[i][j] / vmax).filled())
-    }))?;
+    c.draw_series(
+        (0..s)
+            .flat_map(|i| (0..s).map(move |j| (i, j)))
+            .map(|(i, j)| {
+                let y = sf - 1.0 - i as f64;
+                Rectangle::new(
+                    [(j as f64, y), (j as f64 + 1.0, y + 1.0)],
+                    colormap(m[i][j] / vmax).filled(),
+                )
+            }),
+    )?;
     let cell = c.backend_coord(&(1.0, 0.0)).0 - c.backend_coord(&(0.0, 0.0)).0;
-    let tick = font(if cell < 24 { size::TICK - 4.0 } else { size::TICK });
+    let tick = font(if cell < 26 {
+        size::TICK - 5.0
+    } else {
+        size::TICK
+    });
     let root = area.strip_coord_spec();
     let base = area.get_base_pixel();
     let local = |p: (i32, i32)| (p.0 - base.0, p.1 - base.1);
@@ -399,16 +606,34 @@ pub fn heatmap<DB: DrawingBackend>(area: &Area<DB>, m: &[Vec<f64>], vmax: f64, t
         let label = format!("{}", k + 1);
         let color = skill_color(k);
         let (bx, by) = local(c.backend_coord(&(k as f64 + 0.5, 0.0)));
-        text(&root, &label, (bx, by + 8), tick.clone().color(&color), (HPos::Center, VPos::Top))?;
+        text(
+            &root,
+            &label,
+            (bx, by + 8),
+            tick.clone().color(&color),
+            (HPos::Center, VPos::Top),
+        )?;
         let (lx, ly) = local(c.backend_coord(&(0.0, sf - 0.5 - k as f64)));
-        text(&root, &label, (lx - 8, ly), tick.clone().color(&color), (HPos::Right, VPos::Center))?;
+        text(
+            &root,
+            &label,
+            (lx - 8, ly),
+            tick.clone().color(&color),
+            (HPos::Right, VPos::Center),
+        )?;
     }
     if cell >= 46 {
-        for i in 0..s {
-            for j in 0..s {
+        for (i, row) in m.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
                 let (x, y) = local(c.backend_coord(&(j as f64 + 0.5, sf - 0.5 - i as f64)));
-                let ink = if m[i][j] / vmax > 0.6 { BLACK } else { WHITE };
-                text(&root, &format!("{:.2}", m[i][j]), (x, y), font(size::TICK - 4.0).color(&ink), (HPos::Center, VPos::Center))?;
+                let ink = if v / vmax > 0.6 { BLACK } else { WHITE };
+                text(
+                    &root,
+                    &format!("{v:.2}"),
+                    (x, y),
+                    font(size::TICK - 4.0).color(&ink),
+                    (HPos::Center, VPos::Center),
+                )?;
             }
         }
     }
@@ -451,23 +676,56 @@ impl BoxStats {
         let (lo, hi) = (q1 - 1.5 * (q3 - q1), q3 + 1.5 * (q3 - q1));
         let inside = v.iter().copied().filter(|x| (lo..=hi).contains(x));
         let (whisker_lo, whisker_hi) = extent(inside).unwrap_or((q1, q3));
-        let outliers = v.iter().copied().filter(|x| !(lo..=hi).contains(x)).collect();
+        let outliers = v
+            .iter()
+            .copied()
+            .filter(|x| !(lo..=hi).contains(x))
+            .collect();
         let mean = v.iter().sum::<f64>() / v.len() as f64;
-        Some(Self { q1, median, q3, whisker_lo, whisker_hi, outliers, mean })
+        Some(Self {
+            q1,
+            median,
+            q3,
+            whisker_lo,
+            whisker_hi,
+            outliers,
+            mean,
+        })
     }
 }
 
 /// A box plot at `x`: box = interquartile range, whiskers, crosses for outliers,
 /// and the mean as a black horizontal line (Fig. 6 b's caption).
-pub fn box_plot<DB: DrawingBackend>(chart: &mut Chart<DB>, x: f64, half: f64, b: &BoxStats, color: RGBColor) -> Plot {
+pub fn box_plot<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    x: f64,
+    half: f64,
+    b: &BoxStats,
+    color: RGBColor,
+) -> Plot {
     let line = color.stroke_width(2);
-    chart.draw_series(std::iter::once(Rectangle::new([(x - half, b.q1), (x + half, b.q3)], line)))?;
+    chart.draw_series(std::iter::once(Rectangle::new(
+        [(x - half, b.q1), (x + half, b.q3)],
+        line,
+    )))?;
     for (from, to) in [(b.q1, b.whisker_lo), (b.q3, b.whisker_hi)] {
-        chart.draw_series(std::iter::once(PathElement::new(vec![(x, from), (x, to)], line)))?;
-        chart.draw_series(std::iter::once(PathElement::new(vec![(x - half / 2.0, to), (x + half / 2.0, to)], line)))?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(x, from), (x, to)],
+            line,
+        )))?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(x - half / 2.0, to), (x + half / 2.0, to)],
+            line,
+        )))?;
     }
-    chart.draw_series(std::iter::once(PathElement::new(vec![(x - half, b.median), (x + half, b.median)], color.stroke_width(3))))?;
-    chart.draw_series(std::iter::once(PathElement::new(vec![(x - half * 1.4, b.mean), (x + half * 1.4, b.mean)], BLACK.stroke_width(3))))?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(x - half, b.median), (x + half, b.median)],
+        color.stroke_width(3),
+    )))?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(x - half * 1.4, b.mean), (x + half * 1.4, b.mean)],
+        BLACK.stroke_width(3),
+    )))?;
     chart.draw_series(b.outliers.iter().map(|&o| Cross::new((x, o), 7, line)))?;
     Ok(())
 }
@@ -479,22 +737,49 @@ pub fn density(values: &[f64], at: &[f64], min_bw: f64) -> Vec<f64> {
     let mean = values.iter().sum::<f64>() / n;
     let sd = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
     let bw = (1.06 * sd * n.powf(-0.2)).max(min_bw);
-    at.iter().map(|&y| values.iter().map(|v| (-0.5 * ((y - v) / bw).powi(2)).exp()).sum::<f64>() / (n * bw * (2.0 * std::f64::consts::PI).sqrt())).collect()
+    at.iter()
+        .map(|&y| {
+            values
+                .iter()
+                .map(|v| (-0.5 * ((y - v) / bw).powi(2)).exp())
+                .sum::<f64>()
+                / (n * bw * (2.0 * std::f64::consts::PI).sqrt())
+        })
+        .collect()
 }
 
 /// A violin at `x`: the density of `values` mirrored, widest at `half`, over `y`.
-pub fn violin<DB: DrawingBackend>(chart: &mut Chart<DB>, x: f64, half: f64, values: &[f64], y: Range<f64>, min_bw: f64, color: RGBColor) -> Plot {
+pub fn violin<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    x: f64,
+    half: f64,
+    values: &[f64],
+    y: Range<f64>,
+    min_bw: f64,
+    color: RGBColor,
+) -> Plot {
     if values.is_empty() {
         return Ok(());
     }
     // Cut the tails one unit beyond the data (as seaborn's `cut`), inside `y`.
     let (lo, hi) = extent(values.iter().copied()).unwrap_or((y.start, y.end));
     let (lo, hi) = ((lo - 1.0).max(y.start), (hi + 1.0).min(y.end));
-    let grid: Vec<f64> = (0..=120).map(|i| lo + (hi - lo) * i as f64 / 120.0).collect();
+    let grid: Vec<f64> = (0..=120)
+        .map(|i| lo + (hi - lo) * i as f64 / 120.0)
+        .collect();
     let d = density(values, &grid, min_bw);
     let top = d.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
-    let mut pts: Vec<(f64, f64)> = grid.iter().zip(&d).map(|(&g, &v)| (x + half * v / top, g)).collect();
-    pts.extend(grid.iter().zip(&d).rev().map(|(&g, &v)| (x - half * v / top, g)));
+    let mut pts: Vec<(f64, f64)> = grid
+        .iter()
+        .zip(&d)
+        .map(|(&g, &v)| (x + half * v / top, g))
+        .collect();
+    pts.extend(
+        grid.iter()
+            .zip(&d)
+            .rev()
+            .map(|(&g, &v)| (x - half * v / top, g)),
+    );
     chart.draw_series(std::iter::once(Polygon::new(pts, color.mix(0.25).filled())))?;
     Ok(())
 }
@@ -519,7 +804,12 @@ mod tests {
         let d = density(&[0.0, 0.0, 1.0], &grid, 0.3);
         let mass: f64 = d.iter().sum::<f64>() * 0.01;
         assert!((mass - 1.0).abs() < 1e-3, "{mass}");
-        let peak = grid[d.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0];
+        let peak = grid[d
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .unwrap()
+            .0];
         assert!(peak.abs() < 0.3, "{peak}");
     }
 

@@ -83,48 +83,28 @@ pub struct Summary {
     pub best: Point,
 }
 
-/// Where a result came from.
+/// Where a result came from: the compact part of [`crate::provenance::Provenance`]
+/// (job.yaml holds the full record).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Provenance {
     pub crate_version: String,
     pub git_commit: String,
     pub rustc: String,
     pub cpu: String,
+    /// Numeric-platform fingerprint: results are bit-comparable when it matches.
+    pub fingerprint: String,
 }
 
 impl Provenance {
     pub fn collect() -> Self {
-        Self {
-            crate_version: env!("CARGO_PKG_VERSION").into(),
-            git_commit: option_env!("SKID_GIT_COMMIT").unwrap_or("unknown").into(),
-            rustc: option_env!("SKID_RUSTC_VERSION")
-                .unwrap_or("unknown")
-                .into(),
-            cpu: cpu_model(),
-        }
+        let p = crate::provenance::Provenance::detect();
+        Self { crate_version: p.crate_version, git_commit: p.git_commit, rustc: p.rustc, cpu: p.cpu_model, fingerprint: p.fingerprint }
     }
-}
-
-fn cpu_model() -> String {
-    let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    info.lines()
-        .find(|l| l.starts_with("model name"))
-        .and_then(|l| l.split(':').nth(1))
-        .map_or_else(
-            || std::env::consts::ARCH.to_string(),
-            |s| s.trim().to_string(),
-        )
 }
 
 /// Writes `bytes` to `path` through a temporary file and a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path)
-        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
+    crate::harness::atomic::write_atomic(path, bytes).with_context(|| format!("writing {}", path.display()))
 }
 
 pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) -> Result<()> {
