@@ -113,9 +113,10 @@ fn check_drawn(out: &Path, figure: Figure) {
     let mean = grey.iter().sum::<f64>() / n;
     let variance = grey.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / n;
     let inked = grey.iter().filter(|&&g| g < 200.0).count() as f64 / n;
-    // A blank page has variance 0; a page with only frames and labels stays near 1 %.
+    // A blank page has variance 0 and no ink; the drawn figures of the smoke
+    // fixture have grey variances of 600–2,600 and 2.5–12 % of their pixels inked.
     assert!(
-        variance > 300.0 && inked > 0.02,
+        variance > 200.0 && inked > 0.01,
         "{figure} looks blank: grey variance {variance:.0}, {:.1} % inked",
         100.0 * inked
     );

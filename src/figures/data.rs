@@ -460,6 +460,9 @@ fn conditioning(df: &DataFrame) -> PolarsResult<Conditioning> {
         .flatten()
         .max()
         .map_or(0, |m| m + 1);
+    if s == 0 {
+        return Err(bad("an empty conditioning matrix"));
+    }
     let mut c = Conditioning {
         layer: vec![vec![0.0; s]; s],
         empirical: vec![vec![0.0; s]; s],

@@ -55,7 +55,17 @@ fn sequencing_panel<DB: DrawingBackend>(
 ) -> Plot {
     let lib = &job.library;
     let l = lib.steps;
-    let p = &job.conditioning.layer[first];
+    // A layer smaller than the library (a damaged file) gives the extra skills p = 0.
+    let p: Vec<f64> = (0..lib.skills())
+        .map(|j| {
+            job.conditioning
+                .layer
+                .get(first)
+                .and_then(|r| r.get(j))
+                .copied()
+                .unwrap_or(0.0)
+        })
+        .collect();
     let top = p.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
     let (lo, hi) = style::extent(
         (0..lib.skills())

@@ -22,11 +22,19 @@ impl Fig8 {
     pub fn load(sources: &Sources) -> Result<Self, FigureError> {
         let mut rows = Row::load_all(Figure::Fig8, sources, true)?;
         let row = rows.remove(0);
+        // The library and the shown trajectories must both be planar.
+        let planar = |j: &JobFiles| {
+            if j.trajectories.iter().all(|t| t.dim == j.dim()) {
+                j.dim()
+            } else {
+                0
+            }
+        };
         let dim = row
             .data
             .as_ref()
             .and_then(|d| d.1.as_ref())
-            .map_or(0, JobFiles::dim);
+            .map_or(0, planar);
         if dim != 2 {
             return Err(FigureError::NotDrawable { figure: Figure::Fig8, reason: format!("needs planar (2-D) trajectories, but the runs of spec `{}` have {dim} dimension(s); draw it from the 2-D teaching data (experiments/teaching-2d-standin.yaml)", row.spec) });
         }
