@@ -10,6 +10,10 @@ RESULTS ?= results
 FIGURES ?= figures
 DATASET ?= synthetic-1d
 REPRO   ?= scratch/reproduce-$(DATASET)
+# Optional profile of a rerun, e.g. `make reproduce SEEDS=0..3 ITERATIONS=3000`.
+SEEDS      ?=
+ITERATIONS ?=
+PROFILE := $(if $(SEEDS),--seeds $(SEEDS)) $(if $(ITERATIONS),--iterations $(ITERATIONS))
 export CARGO_TARGET_DIR ?= $(CURDIR)/target
 
 all: fig4
@@ -31,10 +35,10 @@ verify: | deps
 # A reviewer reruns one data set's jobs into a fresh folder, collects them,
 # draws its figures there, and compares the rerun with the stored results.
 reproduce: | experiments/$(DATASET).yaml deps
-	$(SKID) run experiments/$(DATASET).yaml --results $(REPRO)/results
-	$(SKID) collect experiments/$(DATASET).yaml --results $(REPRO)/results
+	$(SKID) run experiments/$(DATASET).yaml $(PROFILE) --results $(REPRO)/results
+	$(SKID) collect experiments/$(DATASET).yaml $(PROFILE) --results $(REPRO)/results
 	$(SKID) figure all --results $(REPRO)/results --out $(REPRO)/figures
-	$(SKID) verify --rerun experiments/$(DATASET).yaml --results $(RESULTS)
+	$(SKID) verify --rerun experiments/$(DATASET).yaml $(PROFILE) --results $(RESULTS)
 
 smoke: | experiments/smoke.yaml deps
 	$(SKID) run experiments/smoke.yaml --results scratch/smoke/results

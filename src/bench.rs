@@ -21,6 +21,8 @@ use crate::training::{Setup, State};
 pub struct BenchRow {
     pub config: String,
     pub ms_per_iter: f64,
+    /// Mean CPU time of the benchmark thread per iteration (robust to other load).
+    pub cpu_ms_per_iter: f64,
     pub flops_per_iter: f64,
     /// FLOPs / matmul rate, in ms: the time one iteration would take at full matmul speed.
     pub floor_ms: f64,
@@ -55,13 +57,31 @@ pub fn configs() -> Result<Vec<(String, RunConfig)>> {
     Ok(out)
 }
 
-/// Times `iterations` training steps after `warmup` and returns the median in ms.
-pub fn time_iterations(cfg: &RunConfig, warmup: usize, iterations: usize) -> Result<f64> {
+/// CPU time of the calling thread in ms (Linux; 10 ms resolution), NaN elsewhere.
+fn thread_cpu_ms() -> f64 {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").unwrap_or_default();
+    // After the parenthesised command name: field 3 (state) is token 0, so
+    // utime (field 14) and stime (field 15) are tokens 11 and 12, in 10 ms ticks.
+    let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
+    let tok: Vec<&str> = rest.split_whitespace().collect();
+    match (tok.get(11).and_then(|v| v.parse::<f64>().ok()), tok.get(12).and_then(|v| v.parse::<f64>().ok())) {
+        (Some(u), Some(s)) => (u + s) * 10.0,
+        _ => f64::NAN,
+    }
+}
+
+/// Times `iterations` training steps after `warmup`: the median wall time and
+/// the mean thread CPU time per iteration, in ms.
+pub fn time_iterations(cfg: &RunConfig, warmup: usize, iterations: usize) -> Result<(f64, f64)> {
     let (mut setup, mut state) = Setup::new(cfg)?;
     let mut batcher = crate::data::Batcher::restore(state.batcher.clone())?;
     let dev = Cpu::default();
     let mut times = Vec::with_capacity(iterations);
+    let mut cpu_start = 0.0;
     for i in 0..warmup + iterations {
+        if i == warmup {
+            cpu_start = thread_cpu_ms();
+        }
         let idx = batcher.next_batch().to_vec();
         let t0 = Instant::now();
         one_step(&mut setup, &mut state, &idx, &dev)?;
@@ -69,8 +89,9 @@ pub fn time_iterations(cfg: &RunConfig, warmup: usize, iterations: usize) -> Res
             times.push(t0.elapsed().as_secs_f64() * 1e3);
         }
     }
+    let cpu = (thread_cpu_ms() - cpu_start) / iterations as f64;
     times.sort_by(f64::total_cmp);
-    Ok(times[times.len() / 2])
+    Ok((times[times.len() / 2], cpu))
 }
 
 fn one_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu) -> Result<()> {
@@ -138,11 +159,11 @@ pub fn run(iterations: usize, only: Option<&str>) -> Result<Vec<BenchRow>> {
             if only.is_some_and(|o| o != name) {
                 continue;
             }
-            let ms = time_iterations(&cfg, 10, iterations)?;
+            let (ms, cpu_ms) = time_iterations(&cfg, 10, iterations)?;
             let dim = cfg.data.synthetic().map_or(1, |s| s.dim());
             let flops = flops_per_iteration(&cfg, dim);
             let floor_ms = flops / rate * 1e3;
-            rows.push(BenchRow { config: name, ms_per_iter: ms, flops_per_iter: flops, floor_ms, ratio_to_floor: ms / floor_ms, peak_rss_mib: peak_rss_mib() });
+            rows.push(BenchRow { config: name, ms_per_iter: ms, cpu_ms_per_iter: cpu_ms, flops_per_iter: flops, floor_ms, ratio_to_floor: ms / floor_ms, peak_rss_mib: peak_rss_mib() });
         }
         eprintln!("matmul rate: {:.1} GFLOP/s (one thread, {}³ f32 through dfdx/gemm)", rate / 1e9, 768);
         Ok(rows)
@@ -151,12 +172,13 @@ pub fn run(iterations: usize, only: Option<&str>) -> Result<Vec<BenchRow>> {
 
 /// The table `skid bench` prints.
 pub fn table(rows: &[BenchRow]) -> String {
-    let mut s = format!("{:<20} {:>10} {:>12} {:>10} {:>9} {:>10}\n", "config", "ms/iter", "MFLOP/iter", "floor ms", "ratio", "peak MiB");
+    let mut s = format!("{:<20} {:>10} {:>10} {:>12} {:>10} {:>9} {:>10}\n", "config", "ms/iter", "cpu ms", "MFLOP/iter", "floor ms", "ratio", "peak MiB");
     for r in rows {
         s += &format!(
-            "{:<20} {:>10.2} {:>12.1} {:>10.3} {:>9.1} {:>10.0}\n",
+            "{:<20} {:>10.2} {:>10.2} {:>12.1} {:>10.3} {:>9.1} {:>10.0}\n",
             r.config,
             r.ms_per_iter,
+            r.cpu_ms_per_iter,
             r.flops_per_iter / 1e6,
             r.floor_ms,
             r.ratio_to_floor,
