@@ -34,12 +34,26 @@ pub struct BenchRow {
 /// HRI and teaching data (4 goals on a square, Table I sizes), batch 64, K = 20.
 pub fn configs() -> Result<Vec<(String, RunConfig)>> {
     let mut out = vec![
-        ("synthetic-1d".to_string(), RunConfig::preset("synthetic-1d")?),
-        ("synthetic-3d".to_string(), RunConfig::preset("synthetic-3d")?),
+        (
+            "synthetic-1d".to_string(),
+            RunConfig::preset("synthetic-1d")?,
+        ),
+        (
+            "synthetic-3d".to_string(),
+            RunConfig::preset("synthetic-3d")?,
+        ),
     ];
-    for (name, n_max, skills, hidden, counts) in [("hri-2d-sized", 4, 6, 64, vec![2, 3, 4]), ("teaching-2d-sized", 5, 12, 32, vec![1, 3, 5])] {
+    for (name, n_max, skills, hidden, counts) in [
+        ("hri-2d-sized", 4, 6, 64, vec![2, 3, 4]),
+        ("teaching-2d-sized", 5, 12, 32, vec![1, 3, 5]),
+    ] {
         let mut c = RunConfig::preset("synthetic-1d")?;
-        let mut syn = SyntheticConfig::paper(vec![vec![-1.0, -1.0], vec![1.0, -1.0], vec![1.0, 1.0], vec![-1.0, 1.0]]);
+        let mut syn = SyntheticConfig::paper(vec![
+            vec![-1.0, -1.0],
+            vec![1.0, -1.0],
+            vec![1.0, 1.0],
+            vec![-1.0, 1.0],
+        ]);
         syn.skills_per_trajectory = counts;
         c.data.name = name.into();
         c.data.source = DataSource::Synthetic(syn);
@@ -64,7 +78,10 @@ fn thread_cpu_ms() -> f64 {
     // utime (field 14) and stime (field 15) are tokens 11 and 12, in 10 ms ticks.
     let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
     let tok: Vec<&str> = rest.split_whitespace().collect();
-    match (tok.get(11).and_then(|v| v.parse::<f64>().ok()), tok.get(12).and_then(|v| v.parse::<f64>().ok())) {
+    match (
+        tok.get(11).and_then(|v| v.parse::<f64>().ok()),
+        tok.get(12).and_then(|v| v.parse::<f64>().ok()),
+    ) {
         (Some(u), Some(s)) => (u + s) * 10.0,
         _ => f64::NAN,
     }
@@ -106,18 +123,36 @@ fn one_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu) -> R
 pub fn flops_per_iteration(cfg: &RunConfig, dim: usize) -> f64 {
     let (m, t) = (&cfg.model, &cfg.train);
     let rows = (t.batch * t.k_samples) as f64;
-    let (h, lin, s, n) = (m.hidden as f64, m.linear as f64, m.skills as f64, m.n_max as f64);
+    let (h, lin, s, n) = (
+        m.hidden as f64,
+        m.linear as f64,
+        m.skills as f64,
+        m.n_max as f64,
+    );
     let ld = (m.sub_steps * dim) as f64;
     let (e1, e2) = (m.vae_hidden[0] as f64, m.vae_hidden[1] as f64);
     let steps = cfg.data.steps as f64;
     let mm = |r: f64, k: f64, c: f64| 6.0 * r * k * c; // 2rkc forward + 4rkc backward
     let once = mm(t.batch as f64, steps, h);
-    let per_iter = mm(rows, h, h) + 2.0 * mm(rows, 1.0, h) + mm(rows, h, lin) + mm(rows, lin, 2.0)
-        + mm(rows, ld, e1) + mm(rows, e1, e2) + mm(rows, e2, s) + mm(rows, s, s)
-        + mm(rows, s, e2) + mm(rows, e2 + s, e1) + mm(rows, e1 + s, ld);
+    let per_iter = mm(rows, h, h)
+        + 2.0 * mm(rows, 1.0, h)
+        + mm(rows, h, lin)
+        + mm(rows, lin, 2.0)
+        + mm(rows, ld, e1)
+        + mm(rows, e1, e2)
+        + mm(rows, e2, s)
+        + mm(rows, s, s)
+        + mm(rows, s, e2)
+        + mm(rows, e2 + s, e1)
+        + mm(rows, e1 + s, ld);
     // Elementwise: activations and their derivatives, softmaxes, the spatial
     // transformers (about 10 FLOPs per output value each way) and the likelihoods.
-    let elementwise = rows * (3.0 * (h + lin + e1 + e2 + e2 + e1) + 12.0 * s + 20.0 * ld + 30.0 * steps * dim as f64 + 40.0);
+    let elementwise = rows
+        * (3.0 * (h + lin + e1 + e2 + e2 + e1)
+            + 12.0 * s
+            + 20.0 * ld
+            + 30.0 * steps * dim as f64
+            + 40.0);
     once + n * (per_iter + elementwise)
 }
 
@@ -163,16 +198,31 @@ pub fn run(iterations: usize, only: Option<&str>) -> Result<Vec<BenchRow>> {
             let dim = cfg.data.synthetic().map_or(1, |s| s.dim());
             let flops = flops_per_iteration(&cfg, dim);
             let floor_ms = flops / rate * 1e3;
-            rows.push(BenchRow { config: name, ms_per_iter: ms, cpu_ms_per_iter: cpu_ms, flops_per_iter: flops, floor_ms, ratio_to_floor: ms / floor_ms, peak_rss_mib: peak_rss_mib() });
+            rows.push(BenchRow {
+                config: name,
+                ms_per_iter: ms,
+                cpu_ms_per_iter: cpu_ms,
+                flops_per_iter: flops,
+                floor_ms,
+                ratio_to_floor: ms / floor_ms,
+                peak_rss_mib: peak_rss_mib(),
+            });
         }
-        eprintln!("matmul rate: {:.1} GFLOP/s (one thread, {}³ f32 through dfdx/gemm)", rate / 1e9, 768);
+        eprintln!(
+            "matmul rate: {:.1} GFLOP/s (one thread, {}³ f32 through dfdx/gemm)",
+            rate / 1e9,
+            768
+        );
         Ok(rows)
     })
 }
 
 /// The table `skid bench` prints.
 pub fn table(rows: &[BenchRow]) -> String {
-    let mut s = format!("{:<20} {:>10} {:>10} {:>12} {:>10} {:>9} {:>10}\n", "config", "ms/iter", "cpu ms", "MFLOP/iter", "floor ms", "ratio", "peak MiB");
+    let mut s = format!(
+        "{:<20} {:>10} {:>10} {:>12} {:>10} {:>9} {:>10}\n",
+        "config", "ms/iter", "cpu ms", "MFLOP/iter", "floor ms", "ratio", "peak MiB"
+    );
     for r in rows {
         s += &format!(
             "{:<20} {:>10.2} {:>10.2} {:>12.1} {:>10.3} {:>9.1} {:>10.0}\n",

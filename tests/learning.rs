@@ -8,7 +8,10 @@ use std::process::Command;
 #[test]
 fn reduced_1d_setting_learns_to_segment() {
     let skid = env!("CARGO_BIN_EXE_skid");
-    let out = Command::new(skid).args(["train", "--print-config"]).output().unwrap();
+    let out = Command::new(skid)
+        .args(["train", "--print-config"])
+        .output()
+        .unwrap();
     assert!(out.status.success());
     let mut cfg: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     // Reduced setting: 6,000 training trajectories, batch 32, K = 10, and the
@@ -30,7 +33,13 @@ fn reduced_1d_setting_learns_to_segment() {
     std::fs::write(&path, serde_json::to_vec(&cfg).unwrap()).unwrap();
     let run = tmp.path().join("run");
     let o = Command::new(skid)
-        .args(["train", "--config", path.to_str().unwrap(), "--out", run.to_str().unwrap()])
+        .args([
+            "train",
+            "--config",
+            path.to_str().unwrap(),
+            "--out",
+            run.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -40,9 +49,19 @@ fn reduced_1d_setting_learns_to_segment() {
     let header: Vec<&str> = curve.lines().next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let (f1_col, missed_col) = (col("boundary_f1"), col("missed_skills"));
-    let rows: Vec<Vec<&str>> = curve.lines().skip(1).map(|l| l.split(',').collect()).collect();
-    let best = rows.iter().map(|r| r[f1_col].parse::<f64>().unwrap()).fold(0.0, f64::max);
+    let rows: Vec<Vec<&str>> = curve
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let best = rows
+        .iter()
+        .map(|r| r[f1_col].parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
     let missed = rows.last().unwrap()[missed_col];
     eprintln!("reduced 1-D, seed 0: best boundary F1 {best:.3}, missed skills at the end {missed}");
-    assert!(best >= 0.8, "boundary F1 never reached 0.8 (best {best:.3}); curve:\n{curve}");
+    assert!(
+        best >= 0.8,
+        "boundary F1 never reached 0.8 (best {best:.3}); curve:\n{curve}"
+    );
 }

@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn skid(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skid")).args(args).output().expect("skid runs")
+    Command::new(env!("CARGO_BIN_EXE_skid"))
+        .args(args)
+        .output()
+        .expect("skid runs")
 }
 
 fn stderr(o: &Output) -> String {
@@ -34,8 +37,14 @@ fn assert_refused(args: &[&str], needle: &str, out_dir: &Path) {
     let o = skid(args);
     assert!(!o.status.success(), "{args:?} should fail");
     let msg = stderr(&o);
-    assert!(msg.contains(needle), "{args:?}: expected `{needle}` in: {msg}");
-    assert!(!out_dir.join("summary.json").exists(), "{args:?} wrote results");
+    assert!(
+        msg.contains(needle),
+        "{args:?}: expected `{needle}` in: {msg}"
+    );
+    assert!(
+        !out_dir.join("summary.json").exists(),
+        "{args:?} wrote results"
+    );
 }
 
 #[test]
@@ -43,20 +52,48 @@ fn bad_input_is_refused_before_training_with_the_field_named() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out");
     let o = out.to_str().unwrap();
-    assert_refused(&["train", "--dataset", "synthetic-9d", "--out", o], "data.name", &out);
-    assert_refused(&["train", "--iterations", "0", "--out", o], "--iterations", &out);
-    assert_refused(&["train", "--iterations=-5", "--out", o], "--iterations", &out);
+    assert_refused(
+        &["train", "--dataset", "synthetic-9d", "--out", o],
+        "data.name",
+        &out,
+    );
+    assert_refused(
+        &["train", "--iterations", "0", "--out", o],
+        "--iterations",
+        &out,
+    );
+    assert_refused(
+        &["train", "--iterations=-5", "--out", o],
+        "--iterations",
+        &out,
+    );
     let s1 = tiny_config(tmp.path(), |c| c["model"]["skills"] = 1.into());
-    assert_refused(&["train", "--config", s1.to_str().unwrap(), "--out", o], "model.skills", &out);
+    assert_refused(
+        &["train", "--config", s1.to_str().unwrap(), "--out", o],
+        "model.skills",
+        &out,
+    );
     let n0 = tiny_config(tmp.path(), |c| c["model"]["n_max"] = 0.into());
-    assert_refused(&["train", "--config", n0.to_str().unwrap(), "--out", o], "model.n_max", &out);
+    assert_refused(
+        &["train", "--config", n0.to_str().unwrap(), "--out", o],
+        "model.n_max",
+        &out,
+    );
     let typo = tiny_config(tmp.path(), |c| c["train"]["learning_rate"] = 0.1.into());
-    assert_refused(&["train", "--config", typo.to_str().unwrap(), "--out", o], "learning_rate", &out);
+    assert_refused(
+        &["train", "--config", typo.to_str().unwrap(), "--out", o],
+        "learning_rate",
+        &out,
+    );
     // An output folder below a regular file cannot be created.
     let file = tmp.path().join("a-file");
     std::fs::write(&file, b"x").unwrap();
     let under = file.join("out");
-    assert_refused(&["train", "--out", under.to_str().unwrap()], "output folder", &under);
+    assert_refused(
+        &["train", "--out", under.to_str().unwrap()],
+        "output folder",
+        &under,
+    );
 }
 
 #[test]
@@ -65,16 +102,37 @@ fn two_runs_with_the_same_seed_are_byte_identical() {
     let cfg = tiny_config(tmp.path(), |_| {});
     let run = |name: &str, seed: &str| {
         let out = tmp.path().join(name);
-        let o = skid(&["train", "--config", cfg.to_str().unwrap(), "--seed", seed, "--out", out.to_str().unwrap()]);
+        let o = skid(&[
+            "train",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--seed",
+            seed,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
         out
     };
     let (a, b, c) = (run("a", "3"), run("b", "3"), run("c", "4"));
-    for f in ["curve.csv", "params.safetensors", "segments.csv", "library.csv", "conditioning.csv", "summary.json"] {
-        let (fa, fb) = (std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap());
+    for f in [
+        "curve.csv",
+        "params.safetensors",
+        "segments.csv",
+        "library.csv",
+        "conditioning.csv",
+        "summary.json",
+    ] {
+        let (fa, fb) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
         assert!(fa == fb, "{f} differs between two runs with the same seed");
     }
-    let (pa, pc) = (std::fs::read(a.join("params.safetensors")).unwrap(), std::fs::read(c.join("params.safetensors")).unwrap());
+    let (pa, pc) = (
+        std::fs::read(a.join("params.safetensors")).unwrap(),
+        std::fs::read(c.join("params.safetensors")).unwrap(),
+    );
     assert_ne!(pa, pc, "a different seed must give different parameters");
 }
 
@@ -83,19 +141,42 @@ fn outputs_have_the_documented_columns_and_keys() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = tiny_config(tmp.path(), |_| {});
     let out = tmp.path().join("run");
-    let o = skid(&["train", "--config", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = skid(&[
+        "train",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let curve = std::fs::read_to_string(out.join("curve.csv")).unwrap();
-    assert!(curve.starts_with("iteration,train_ll,test_ll,kl_d,kl_s,temperature,missed_skills,boundary_f1"));
+    assert!(curve
+        .starts_with("iteration,train_ll,test_ll,kl_d,kl_s,temperature,missed_skills,boundary_f1"));
     assert_eq!(curve.lines().count(), 1 + 3, "24 iterations, eval every 8");
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     for part in ["final", "best"] {
-        for key in ["iteration", "test_ll", "train_ll", "missed_skills", "boundary_f1", "segment_accuracy", "label_accuracy"] {
-            assert!(summary[part].get(key).is_some(), "summary.{part}.{key} missing");
+        for key in [
+            "iteration",
+            "test_ll",
+            "train_ll",
+            "missed_skills",
+            "boundary_f1",
+            "segment_accuracy",
+            "label_accuracy",
+        ] {
+            assert!(
+                summary[part].get(key).is_some(),
+                "summary.{part}.{key} missing"
+            );
         }
     }
     assert_eq!(summary["final"]["iteration"], 24);
     assert!(summary["provenance"]["crate_version"].is_string());
     let library = std::fs::read_to_string(out.join("library.csv")).unwrap();
-    assert_eq!(library.lines().count(), 1 + 6 * 50, "6 skills x 50 steps x 1 dim");
+    assert_eq!(
+        library.lines().count(),
+        1 + 6 * 50,
+        "6 skills x 50 steps x 1 dim"
+    );
 }

@@ -1,7 +1,7 @@
 //! Command-line interface: parses arguments and calls the library.
-pub mod harness;
 mod bench;
 mod figure;
+pub mod harness;
 mod train;
 
 use clap::Parser;

@@ -359,8 +359,20 @@ impl Skid {
 
             // 5. insert into the canvas.
             // Window edges: the first starts before step 0, one clipped at 1 ends after T−1.
-            let edges: Vec<Edges> = bv.iter().map(|&v| Edges { open_start: n == 0, open_end: v >= 1.0 }).collect();
-            placed.push(st::Placed { x_hat, a, b: b.retaped::<layers::Tape>(), edges, scale: mask.clone() });
+            let edges: Vec<Edges> = bv
+                .iter()
+                .map(|&v| Edges {
+                    open_start: n == 0,
+                    open_end: v >= 1.0,
+                })
+                .collect();
+            placed.push(st::Placed {
+                x_hat,
+                a,
+                b: b.retaped::<layers::Tape>(),
+                edges,
+                scale: mask.clone(),
+            });
 
             segments.push(
                 (0..m)

@@ -330,14 +330,33 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
         let (a, ta) = seg.a.split_tape();
         let (b, tb) = seg.b.split_tape();
         tape = tape.merge(tx).merge(ta).merge(tb);
-        saved.push((x.as_vec(), a.as_vec(), b.as_vec(), x.ghost(), a.ghost(), b.ghost(), seg.edges, seg.scale));
+        saved.push((
+            x.as_vec(),
+            a.as_vec(),
+            b.as_vec(),
+            x.ghost(),
+            a.ghost(),
+            b.ghost(),
+            seg.edges,
+            seg.scale,
+        ));
     }
     let mut canvas = vec![0f32; m * row_out];
     for (xv, av, bv, _, _, _, edges, scale) in &saved {
         for r in (0..m).filter(|&r| scale[r] != 0.0) {
             let mut c = vec![0f32; row_out];
-            insert_forward(&xv[r * row_in..(r + 1) * row_in], av[r], bv[r], edges[r], dims, &mut c);
-            canvas[r * row_out..(r + 1) * row_out].iter_mut().zip(c).for_each(|(o, v)| *o += scale[r] * v);
+            insert_forward(
+                &xv[r * row_in..(r + 1) * row_in],
+                av[r],
+                bv[r],
+                edges[r],
+                dims,
+                &mut c,
+            );
+            canvas[r * row_out..(r + 1) * row_out]
+                .iter_mut()
+                .zip(c)
+                .for_each(|(o, v)| *o += scale[r] * v);
         }
     }
     let inv_var = (1.0 / (sigma * sigma)) as f32;
@@ -364,9 +383,20 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
             let (mut g_a, mut g_b) = (vec![0f32; m], vec![0f32; m]);
             for r in (0..m).filter(|&r| scale[r] != 0.0) {
                 // d ll / d canvas = resid, times the row's upstream gradient and scale.
-                let g_row: Vec<f32> = resid[r * row_out..(r + 1) * row_out].iter().map(|v| v * g_ll[r] * scale[r]).collect();
+                let g_row: Vec<f32> = resid[r * row_out..(r + 1) * row_out]
+                    .iter()
+                    .map(|v| v * g_ll[r] * scale[r])
+                    .collect();
                 let x_row = &xv[r * row_in..(r + 1) * row_in];
-                let (da, db) = insert_backward(x_row, av[r], bv[r], edges[r], dims, &g_row, &mut g_x[r * row_in..(r + 1) * row_in]);
+                let (da, db) = insert_backward(
+                    x_row,
+                    av[r],
+                    bv[r],
+                    edges[r],
+                    dims,
+                    &g_row,
+                    &mut g_x[r * row_in..(r + 1) * row_in],
+                );
                 g_a[r] = da;
                 g_b[r] = db;
             }
@@ -568,7 +598,11 @@ mod tests {
     fn fused_canvas_matches_insert_plus_gaussian() {
         type Tp = OwnedTape<f32, Cpu>;
         let dev = Cpu::default();
-        let dims = Dims { steps: 23, sub: 7, dim: 2 };
+        let dims = Dims {
+            steps: 23,
+            sub: 7,
+            dim: 2,
+        };
         let f = |v: Vec<f64>| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
         let x1 = dev.tensor_from_vec(f(random(28, 7)), (2, 14));
         let x2 = dev.tensor_from_vec(f(random(28, 8)), (2, 14));
@@ -576,26 +610,75 @@ mod tests {
         let b1 = dev.tensor_from_vec(vec![0.4137f32, 0.5519], (2, 1));
         let b2 = dev.tensor_from_vec(vec![1.0f32, 0.8311], (2, 1));
         let target = f(random(92, 9));
-        let e1 = vec![Edges { open_start: true, open_end: false }; 2];
-        let e2 = vec![Edges { open_start: false, open_end: true }, Edges { open_start: false, open_end: false }];
+        let e1 = vec![
+            Edges {
+                open_start: true,
+                open_end: false
+            };
+            2
+        ];
+        let e2 = vec![
+            Edges {
+                open_start: false,
+                open_end: true,
+            },
+            Edges {
+                open_start: false,
+                open_end: false,
+            },
+        ];
         let segs = vec![
-            Placed { x_hat: x1.retaped::<Tp>(), a: a1.retaped::<Tp>(), b: b1.retaped::<Tp>(), edges: e1.clone(), scale: vec![1.0, 1.0] },
-            Placed { x_hat: x2.retaped::<Tp>(), a: b1.retaped::<Tp>(), b: b2.retaped::<Tp>(), edges: e2.clone(), scale: vec![1.0, 0.0] },
+            Placed {
+                x_hat: x1.retaped::<Tp>(),
+                a: a1.retaped::<Tp>(),
+                b: b1.retaped::<Tp>(),
+                edges: e1.clone(),
+                scale: vec![1.0, 1.0],
+            },
+            Placed {
+                x_hat: x2.retaped::<Tp>(),
+                a: b1.retaped::<Tp>(),
+                b: b2.retaped::<Tp>(),
+                edges: e2.clone(),
+                scale: vec![1.0, 0.0],
+            },
         ];
         let (ll, canvas) = canvas_log_lik(segs, &target, &[1, 0], 0.3, dims);
         let g_fused = ll.sum().backward();
         // The same through the separate insert op and dfdx arithmetic.
-        let c = insert(x1.retaped::<Tp>(), a1.retaped::<Tp>(), b1.retaped::<Tp>(), &e1, &[1.0, 1.0], dims)
-            + insert(x2.retaped::<Tp>(), b1.retaped::<Tp>(), b2.retaped::<Tp>(), &e2, &[1.0, 0.0], dims);
+        let c = insert(
+            x1.retaped::<Tp>(),
+            a1.retaped::<Tp>(),
+            b1.retaped::<Tp>(),
+            &e1,
+            &[1.0, 1.0],
+            dims,
+        ) + insert(
+            x2.retaped::<Tp>(),
+            b1.retaped::<Tp>(),
+            b2.retaped::<Tp>(),
+            &e2,
+            &[1.0, 0.0],
+            dims,
+        );
         let mut swapped = target[46..].to_vec();
         swapped.extend_from_slice(&target[..46]);
         let tgt = dev.tensor_from_vec(swapped, (2, 46));
-        assert!(c.as_vec().iter().zip(&canvas).all(|(p, q)| (p - q).abs() < 1e-6));
+        assert!(c
+            .as_vec()
+            .iter()
+            .zip(&canvas)
+            .all(|(p, q)| (p - q).abs() < 1e-6));
         let ll2 = ((c - tgt).square() * (-0.5 / 0.09)).sum::<(usize,), Axis<1>>();
         let g_sep = ll2.sum().backward();
         for t in [&x1, &x2, &b1, &b2] {
             let (p, q) = (g_fused.get(t).as_vec(), g_sep.get(t).as_vec());
-            assert!(p.iter().zip(&q).all(|(u, v)| (u - v).abs() < 1e-3 * (1.0 + v.abs())), "{p:?} vs {q:?}");
+            assert!(
+                p.iter()
+                    .zip(&q)
+                    .all(|(u, v)| (u - v).abs() < 1e-3 * (1.0 + v.abs())),
+                "{p:?} vs {q:?}"
+            );
         }
     }
 }

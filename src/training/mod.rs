@@ -180,7 +180,10 @@ fn train_single_threaded(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
             ));
             state.window = [0.0; 4];
             // The curve so far, for anyone watching a long run; rewritten at the end.
-            outputs::write_atomic(&opts.out_dir.join("curve.csv"), outputs::curve_csv(&state.curve).as_bytes())?;
+            outputs::write_atomic(
+                &opts.out_dir.join("curve.csv"),
+                outputs::curve_csv(&state.curve).as_bytes(),
+            )?;
             last_eval = Some(eval);
         }
 

@@ -98,13 +98,20 @@ pub struct Provenance {
 impl Provenance {
     pub fn collect() -> Self {
         let p = crate::provenance::Provenance::detect();
-        Self { crate_version: p.crate_version, git_commit: p.git_commit, rustc: p.rustc, cpu: p.cpu_model, fingerprint: p.fingerprint }
+        Self {
+            crate_version: p.crate_version,
+            git_commit: p.git_commit,
+            rustc: p.rustc,
+            cpu: p.cpu_model,
+            fingerprint: p.fingerprint,
+        }
     }
 }
 
 /// Writes `bytes` to `path` through a temporary file and a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    crate::harness::atomic::write_atomic(path, bytes).with_context(|| format!("writing {}", path.display()))
+    crate::harness::atomic::write_atomic(path, bytes)
+        .with_context(|| format!("writing {}", path.display()))
 }
 
 pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) -> Result<()> {
