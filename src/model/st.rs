@@ -228,11 +228,13 @@ pub fn insert_backward<F: Float>(
 
 type T2<T> = Tensor<(usize, usize), f32, Cpu, T>;
 
-/// The insert transformer as a dfdx op over a batch of rows.
+/// The insert transformer as a dfdx op over a batch of rows: the unfused
+/// reference that the tests hold [`canvas_log_lik`] against.
 ///
 /// `x_hat`: (M, L·D) decoded sub-trajectories; `a`, `b`: (M, 1) window
 /// bounds; `scale`: a constant per-row factor (the t_eps mask); returns the
 /// (M, T·D) canvas contribution. Gradients flow to `x_hat`, `a` and `b`.
+#[cfg(test)]
 pub fn insert<T: Tape<f32, Cpu>>(
     x_hat: T2<T>,
     a: T2<T>,
