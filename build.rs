@@ -25,9 +25,22 @@ fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=Cargo.lock");
     // Only paths that exist: a missing one would rerun this script (and rebuild the crate) every time.
-    for watched in [".git/HEAD", ".git/refs/heads", ".git/packed-refs"] {
+    for watched in [
+        ".git/HEAD",
+        ".git/refs/heads",
+        ".git/packed-refs",
+        ".git/logs/HEAD",
+    ] {
         if root.join(watched).exists() {
             println!("cargo:rerun-if-changed={watched}");
+        }
+    }
+    // The branch's ref file changes with every commit (the folder above does not).
+    if let Ok(head) = std::fs::read_to_string(root.join(".git/HEAD")) {
+        if let Some(r) = head.trim().strip_prefix("ref: ") {
+            if root.join(".git").join(r).exists() {
+                println!("cargo:rerun-if-changed=.git/{r}");
+            }
         }
     }
     println!("cargo:rustc-env=SKID_GIT_COMMIT={}", git_commit(root));
