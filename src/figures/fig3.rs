@@ -4,7 +4,6 @@
 //! per skill. Examples come from the run with the highest best test LL.
 
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, VPos};
 
 use super::data::{JobFiles, Library, Trajectory};
 use super::style::{self, dim_color, font, size, skill_color, Area, Axes, Mark, Plot};
@@ -181,22 +180,14 @@ impl Render for Fig3 {
         let dims = jobs.iter().map(|j| j.dim()).max().unwrap_or(1);
         key(&top, skills, dims)?;
         let split = (w as f64 * 0.6) as u32;
-        let (ha, hb) = heads.split_horizontally(split);
-        style::panel_letter(&ha, "A")?;
-        style::text(
-            &ha,
-            "test trajectories and their segmentation",
-            (52, 26),
-            font(size::ROW),
-            (HPos::Left, VPos::Center),
-        )?;
-        style::panel_letter(&hb, "B")?;
-        style::text(
-            &hb,
-            "skill library, one panel per dimension",
-            (52, 26),
-            font(size::ROW),
-            (HPos::Left, VPos::Center),
+        style::panel_headings(
+            &heads,
+            split,
+            26,
+            [
+                "test trajectories and their segmentation",
+                "skill library, one panel per dimension",
+            ],
         )?;
         let n = self.rows.len();
         for (area, row) in body.split_evenly((n, 1)).iter().zip(&self.rows) {

@@ -6,11 +6,10 @@
 //! addition, docs/figures.md).
 
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, VPos};
 
 use super::data::JobFiles;
 use super::fig3::short;
-use super::style::{self, font, size, skill_color, Area, Axes, Plot};
+use super::style::{self, skill_color, Area, Axes, Plot};
 use super::{caption, Figure, FigureError, Render, Row, Sources};
 
 pub struct Fig4 {
@@ -157,22 +156,14 @@ impl Render for Fig4 {
         let (heads, rest) = root.split_vertically(56);
         let (body, foot) = rest.split_vertically(h - 56 - style::FOOT);
         let split = (w as f64 * 0.5) as u32;
-        let (ha, hb) = heads.split_horizontally(split);
-        style::panel_letter(&ha, "A")?;
-        style::text(
-            &ha,
-            "sequencing: opacity ∝ p(next | previous)",
-            (52, 28),
-            font(size::ROW),
-            (HPos::Left, VPos::Center),
-        )?;
-        style::panel_letter(&hb, "B")?;
-        style::text(
-            &hb,
-            "conditioning, row i = previous skill, column j = next",
-            (52, 28),
-            font(size::ROW),
-            (HPos::Left, VPos::Center),
+        style::panel_headings(
+            &heads,
+            split,
+            28,
+            [
+                "sequencing: opacity ∝ p(next | previous)",
+                "conditioning, row i = previous skill, column j = next",
+            ],
         )?;
         for (area, row) in body
             .split_evenly((self.rows.len(), 1))

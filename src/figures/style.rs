@@ -240,6 +240,28 @@ pub fn text<DB: DrawingBackend>(
 
 /// The paper's bold panel letter (A, B, …) in the top-left corner of `area`; the
 /// embedded font has one weight, so bold is two strokes one pixel apart.
+/// The heading strip of a figure split at `split` pixels into panels A and B,
+/// each with its letter and a title at height `y`.
+pub fn panel_headings<DB: DrawingBackend>(
+    heads: &Area<DB>,
+    split: u32,
+    y: i32,
+    titles: [&str; 2],
+) -> Plot {
+    let (ha, hb) = heads.split_horizontally(split);
+    for ((area, letter), title) in [(&ha, "A"), (&hb, "B")].into_iter().zip(titles) {
+        panel_letter(area, letter)?;
+        text(
+            area,
+            title,
+            (52, y),
+            font(size::ROW),
+            (HPos::Left, VPos::Center),
+        )?;
+    }
+    Ok(())
+}
+
 pub fn panel_letter<DB: DrawingBackend>(area: &Area<DB>, letter: &str) -> Plot {
     for dx in [0, 1] {
         text(
