@@ -115,6 +115,51 @@ pub struct TrainConfig {
     pub eval_every: u64,
     /// Run seed: parameter init, batching and latent noise. The data have their own seed.
     pub seed: u64,
+    /// Decay of the exponential moving average of the parameters that the test
+    /// model uses (Polyak averaging); 0 evaluates the raw parameters. Not in
+    /// the paper: docs/model.md, "Averaged test model".
+    #[serde(skip_serializing_if = "is_zero")]
+    pub ema: f64,
+    /// Restarts: train several initialisations briefly and keep the one the
+    /// held-out likelihood prefers. Not in the paper: docs/model.md, "Restarts".
+    /// Left out of the serialised config while off, so configs that do not
+    /// use it keep their job ids.
+    #[serde(skip_serializing_if = "Restarts::is_off")]
+    pub restarts: Restarts,
+}
+
+/// `candidates` initialisations, each trained `iterations` steps; the one with
+/// the highest test-model log-likelihood on a spread of training trajectories
+/// continues. One candidate means no restarts.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Restarts {
+    pub candidates: usize,
+    pub iterations: u64,
+}
+
+impl Default for Restarts {
+    fn default() -> Self {
+        Self {
+            candidates: 1,
+            iterations: 1000,
+        }
+    }
+}
+
+impl Restarts {
+    pub fn is_off(&self) -> bool {
+        self.candidates <= 1
+    }
+
+    /// Iterations trained by the candidates that are dropped.
+    pub fn extra_iterations(&self) -> u64 {
+        self.candidates.saturating_sub(1) as u64 * self.iterations
+    }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl Default for TrainConfig {
@@ -137,6 +182,8 @@ impl Default for TrainConfig {
             grad_clip: 0.0,
             eval_every: 500,
             seed: 0,
+            ema: 0.0,
+            restarts: Restarts::default(),
         }
     }
 }
@@ -170,6 +217,16 @@ fn bad(field: &str, value: impl std::fmt::Display, fix: &str) -> ConfigError {
 }
 
 impl RunConfig {
+    /// The config as JSON with every key a spec may set, including the
+    /// optional ones the plain serialisation leaves out while they are off.
+    pub fn to_full_json(&self) -> serde_json::Value {
+        let mut v = serde_json::to_value(self).expect("a RunConfig serialises to JSON");
+        v["train"]["ema"] = serde_json::json!(self.train.ema);
+        v["train"]["restarts"] =
+            serde_json::to_value(self.train.restarts).expect("Restarts serialise to JSON");
+        v
+    }
+
     /// Table I defaults for a named data set (`synthetic-1d`, `synthetic-3d`,
     /// `hri-2d-standin`, `teaching-2d-standin`).
     pub fn preset(dataset: &str) -> Result<Self, ConfigError> {
@@ -281,6 +338,22 @@ impl RunConfig {
                 return Err(bad(name, v, "must be a finite number >= 0"));
             }
         }
+        if !(t.ema >= 0.0 && t.ema < 1.0) {
+            return Err(bad(
+                "train.ema",
+                t.ema,
+                "the averaging decay must lie in [0, 1), e.g. 0.999; 0 turns it off",
+            ));
+        }
+        let r = &t.restarts;
+        if r.candidates == 0 || (!r.is_off() && (r.iterations == 0 || r.iterations >= t.iterations))
+        {
+            return Err(bad(
+                "train.restarts",
+                format!("{{candidates: {}, iterations: {}}}", r.candidates, r.iterations),
+                "give >= 1 candidates (1 = no restarts), each trained >= 1 and fewer than train.iterations steps",
+            ));
+        }
         if !t.mu_d.is_finite() {
             return Err(bad("train.mu_d", t.mu_d, "must be finite"));
         }
@@ -354,5 +427,48 @@ mod tests {
         let mut c = RunConfig::preset("synthetic-1d").unwrap();
         c.model.n_max = 0;
         assert_eq!(c.validate().unwrap_err().field, "model.n_max");
+    }
+
+    #[test]
+    fn averaging_and_restarts_out_of_range_are_named() {
+        let field = |edit: fn(&mut TrainConfig)| {
+            let mut c = RunConfig::preset("synthetic-1d").unwrap();
+            edit(&mut c.train);
+            c.validate().err().map(|e| e.field)
+        };
+        assert_eq!(field(|t| t.ema = 1.0).as_deref(), Some("train.ema"));
+        assert_eq!(field(|t| t.ema = -0.1).as_deref(), Some("train.ema"));
+        assert_eq!(
+            field(|t| t.restarts.candidates = 0).as_deref(),
+            Some("train.restarts")
+        );
+        assert_eq!(
+            field(|t| t.restarts = Restarts {
+                candidates: 3,
+                iterations: 30_000
+            })
+            .as_deref(),
+            Some("train.restarts")
+        );
+        assert_eq!(field(|t| t.restarts.candidates = 3), None);
+    }
+
+    #[test]
+    fn optional_training_keys_stay_out_of_the_json_while_off() {
+        // Job ids hash the serialised config: adding a feature must not move them.
+        let c = RunConfig::preset("synthetic-1d").unwrap();
+        let plain = serde_json::to_value(&c).unwrap();
+        assert!(plain["train"].get("ema").is_none());
+        assert!(plain["train"].get("restarts").is_none());
+        let full = c.to_full_json();
+        assert_eq!(full["train"]["restarts"]["candidates"], 1);
+        let back: RunConfig = serde_json::from_value(full).unwrap();
+        assert_eq!(back, c);
+        let mut on = c.clone();
+        on.train.restarts.candidates = 4;
+        assert_eq!(
+            serde_json::to_value(&on).unwrap()["train"]["restarts"]["candidates"],
+            4
+        );
     }
 }

@@ -137,6 +137,59 @@ fn two_runs_with_the_same_seed_are_byte_identical() {
 }
 
 #[test]
+fn restarts_keep_the_best_candidate_and_repeat_exactly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tiny_config(tmp.path(), |c| {
+        c["train"]["ema"] = 0.9.into();
+        c["train"]["restarts"] = serde_json::json!({"candidates": 3, "iterations": 8});
+    });
+    let run = |name: &str| {
+        let out = tmp.path().join(name);
+        let o = skid(&[
+            "train",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(stderr(&o).contains("restarts: candidate"), "{}", stderr(&o));
+        out
+    };
+    let (a, b) = (run("a"), run("b"));
+    for f in ["curve.csv", "params.safetensors", "summary.json"] {
+        assert!(
+            std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(),
+            "{f} differs between two runs with restarts"
+        );
+    }
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(a.join("summary.json")).unwrap()).unwrap();
+    let scores: Vec<f64> = summary["restarts"]["scores"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(scores.len(), 3);
+    assert!(
+        scores[0] != scores[1] && scores[1] != scores[2],
+        "candidates must differ: {scores:?}"
+    );
+    let chosen = summary["restarts"]["chosen"].as_u64().unwrap() as usize;
+    let best = scores.iter().cloned().fold(f64::MIN, f64::max);
+    assert_eq!(scores[chosen], best, "{scores:?}");
+    // The kept candidate's curve runs from its first evaluation to the end: 24 / 8 rows.
+    let curve = std::fs::read_to_string(a.join("curve.csv")).unwrap();
+    let iters: Vec<&str> = curve
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(iters, ["8", "16", "24"]);
+}
+
+#[test]
 fn outputs_have_the_documented_columns_and_keys() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = tiny_config(tmp.path(), |_| {});

@@ -68,6 +68,8 @@ pub fn run(args: TrainArgs) -> Result<()> {
     );
     let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let report = |p: Progress| {
+        // Restart candidates add iterations beyond train.iterations.
+        bar.set_length(p.total);
         bar.set_position(p.iteration);
         if let Some(ll) = p.test_ll {
             bar.set_message(format!("test LL {ll:.1}"));

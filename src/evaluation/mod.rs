@@ -105,6 +105,18 @@ pub fn evaluate(
     }
 }
 
+/// The test model's mean log-likelihood (with constants) on `inputs`, without
+/// ground truth: the score that picks among restarts.
+pub fn log_likelihood(
+    model: &Skid,
+    w: &[C2],
+    inputs: &Inputs,
+    p_sigma: f64,
+    priors: Priors,
+) -> f64 {
+    mean_log_lik(&segment_all(model, w, inputs, priors), inputs, p_sigma)
+}
+
 /// Segments every test trajectory in chunks of [`CHUNK`].
 pub fn segment_all(model: &Skid, w: &[C2], inputs: &Inputs, priors: Priors) -> Vec<Segmentation> {
     let mut out = Vec::with_capacity(inputs.n);

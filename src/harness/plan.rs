@@ -241,9 +241,11 @@ fn resolve(
 fn shorten(config: &mut RunConfig, iterations: u64) {
     let t = &mut config.train;
     let old = t.iterations.max(1) as f64;
+    let scale = |n: u64| (n as f64 * iterations as f64 / old).round() as u64;
     for s in [&mut t.c_d, &mut t.c_s, &mut t.temperature] {
-        s.iterations = (s.iterations as f64 * iterations as f64 / old).round() as u64;
+        s.iterations = scale(s.iterations);
     }
+    t.restarts.iterations = scale(t.restarts.iterations).max(1);
     t.iterations = iterations;
 }
 

@@ -151,11 +151,9 @@ impl Spec {
         };
         check_top_keys(entries)?;
         let (dataset, dataset_loc) = dataset(&root)?;
-        let preset = serde_json::to_value(
-            RunConfig::preset(&dataset)
-                .map_err(|e| problem(dataset_loc, "dataset", e.to_string()))?,
-        )
-        .expect("a RunConfig serialises to JSON");
+        let preset = RunConfig::preset(&dataset)
+            .map_err(|e| problem(dataset_loc, "dataset", e.to_string()))?
+            .to_full_json();
         let mut set_at = Vec::new();
         let mut base = preset.clone();
         for section in ["data", "model", "train"] {

@@ -60,6 +60,16 @@ impl ParamStore {
         self.params.iter().map(|p| p.data.len()).sum()
     }
 
+    /// Polyak averaging: moves every value toward `current`,
+    /// `self = decay · self + (1 − decay) · current`.
+    pub fn average_toward(&mut self, current: &ParamStore, decay: f32) {
+        for (avg, cur) in self.params.iter_mut().zip(&current.params) {
+            for (a, &c) in avg.data.iter_mut().zip(&cur.data) {
+                *a = decay * *a + (1.0 - decay) * c;
+            }
+        }
+    }
+
     /// Global L2 norm of a gradient set laid out like this store.
     pub fn global_norm(grads: &[Vec<f32>]) -> f64 {
         grads
@@ -216,6 +226,18 @@ impl AdamW {
 mod tests {
     use super::*;
     use rand::SeedableRng;
+
+    #[test]
+    fn averaging_moves_each_value_by_one_minus_decay() {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(0);
+        let mut avg = ParamStore::default();
+        avg.add("w", 1, 2, 1.0, &mut rng);
+        avg.params[0].data = vec![1.0, -2.0];
+        let mut cur = avg.clone();
+        cur.params[0].data = vec![3.0, 2.0];
+        avg.average_toward(&cur, 0.75);
+        assert_eq!(avg.params[0].data, vec![1.5, -1.0]);
+    }
 
     #[test]
     fn safetensors_round_trip_preserves_every_bit() {

@@ -95,6 +95,22 @@ impl Inputs {
         )
     }
 
+    /// `n` rows spread evenly over the set (all of them if there are fewer), as
+    /// their own set: data sets are stored grouped by skill count, so a prefix
+    /// would see one count only.
+    pub fn spread(&self, n: usize) -> Inputs {
+        let n = n.min(self.n);
+        let idx: Vec<usize> = (0..n).map(|i| i * self.n / n.max(1)).collect();
+        let (x, p) = self.gather(&idx);
+        Inputs {
+            n,
+            steps: self.steps,
+            dim: self.dim,
+            x,
+            p,
+        }
+    }
+
     /// The rows `idx`, as (x, p) slices copied into contiguous buffers.
     pub fn gather(&self, idx: &[usize]) -> (Vec<f32>, Vec<f32>) {
         let (rx, rp) = (self.steps * self.dim, self.steps);

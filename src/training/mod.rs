@@ -55,6 +55,41 @@ pub struct State {
     pub curve: Vec<CurveRow>,
     /// Sums of the training terms since the last evaluation (train LL, KL_d, KL_s, count).
     pub window: [f64; 4],
+    /// Moving average of `params` (`train.ema` > 0): the parameters of the test model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ema: Option<crate::model::ParamStore>,
+    /// Which restart candidate this run continues (`train.restarts`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restarts: Option<RestartRecord>,
+}
+
+/// The restart candidates' scores (test-model log-likelihood on the scoring
+/// trajectories) and the index of the one kept.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RestartRecord {
+    pub scores: Vec<f64>,
+    pub chosen: usize,
+}
+
+impl State {
+    /// The parameters the test model uses: the moving average if there is one.
+    pub fn test_params(&self) -> &crate::model::ParamStore {
+        self.ema.as_ref().unwrap_or(&self.params)
+    }
+
+    /// Folds the current parameters into the moving average, with the usual
+    /// warm-up `min(decay, (1 + t) / (10 + t))` so early values fade quickly.
+    fn update_average(&mut self, decay: f64) {
+        if decay <= 0.0 {
+            return;
+        }
+        let t = self.iteration as f64;
+        let d = decay.min((1.0 + t) / (10.0 + t)) as f32;
+        match &mut self.ema {
+            Some(avg) => avg.average_toward(&self.params, d),
+            None => self.ema = Some(self.params.clone()),
+        }
+    }
 }
 
 /// The data and fixed pieces a run needs besides its [`State`].
@@ -67,6 +102,9 @@ pub struct Setup {
     pub model: Skid,
 }
 
+/// Training trajectories (spread over the training set) that score restarts.
+const RESTART_SCORE_ROWS: usize = 600;
+
 impl Setup {
     /// Generates the data and builds the model with freshly initialised parameters.
     pub fn new(cfg: &RunConfig) -> Result<(Self, State)> {
@@ -77,28 +115,42 @@ impl Setup {
         let (test, _) = Inputs::new(&data.test, data.steps, data.dim, &stdz, Some(vel));
         let mut init_rng = Pcg64::seed_from_u64(derive_seed(cfg.train.seed, 1));
         let model = Skid::new(&cfg.model, data.steps, data.dim, &mut init_rng);
-        let optimiser = AdamW::new(&model.store, cfg.train.lr, cfg.train.weight_decay);
-        let batcher = Batcher::new(train.n, cfg.train.batch, derive_seed(cfg.train.seed, 2))?;
-        let state = State {
+        let mut setup = Self {
+            cfg: cfg.clone(),
+            data,
+            stdz,
+            train,
+            test,
+            model,
+        };
+        let state = setup.fresh_state(0)?;
+        Ok((setup, state))
+    }
+
+    /// A fresh state for restart candidate `candidate`; candidate 0 is the run
+    /// without restarts. Each candidate has its own init, batching and noise streams.
+    pub fn fresh_state(&mut self, candidate: u64) -> Result<State> {
+        let t = &self.cfg.train;
+        let stream = |s: u64| derive_seed(t.seed, s + 16 * candidate);
+        let mut init_rng = Pcg64::seed_from_u64(stream(1));
+        let model = Skid::new(
+            &self.cfg.model,
+            self.data.steps,
+            self.data.dim,
+            &mut init_rng,
+        );
+        let batcher = Batcher::new(self.train.n, t.batch, stream(2))?;
+        Ok(State {
             iteration: 0,
-            params: model.store.clone(),
-            optimiser,
-            rng: Pcg64::seed_from_u64(derive_seed(cfg.train.seed, 3)),
+            optimiser: AdamW::new(&model.store, t.lr, t.weight_decay),
+            params: model.store,
+            rng: Pcg64::seed_from_u64(stream(3)),
             batcher: batcher.state(),
             curve: Vec::new(),
             window: [0.0; 4],
-        };
-        Ok((
-            Self {
-                cfg: cfg.clone(),
-                data,
-                stdz,
-                train,
-                test,
-                model,
-            },
-            state,
-        ))
+            ema: None,
+            restarts: None,
+        })
     }
 
     pub fn priors(&self) -> Priors {
@@ -113,7 +165,7 @@ impl Setup {
 
     /// Scores the test model with the parameters in `state`.
     pub fn evaluate(&mut self, state: &State) -> evaluation::Evaluation {
-        self.model.store = state.params.clone();
+        self.model.store = state.test_params().clone();
         let w = self.model.tensors(&dfdx::prelude::Cpu::default());
         evaluation::evaluate(
             &self.model,
@@ -121,6 +173,21 @@ impl Setup {
             &self.test,
             &self.data,
             &self.stdz,
+            self.cfg.train.p_sigma,
+            self.priors(),
+        )
+    }
+
+    /// The test model's log-likelihood on a fixed spread of training trajectories:
+    /// the unsupervised score that picks among restart candidates.
+    fn restart_score(&mut self, state: &State) -> f64 {
+        self.model.store = state.test_params().clone();
+        let w = self.model.tensors(&dfdx::prelude::Cpu::default());
+        let rows = self.train.spread(RESTART_SCORE_ROWS);
+        evaluation::log_likelihood(
+            &self.model,
+            &w,
+            &rows,
             self.cfg.train.p_sigma,
             self.priors(),
         )
@@ -141,27 +208,109 @@ pub fn train(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
     pool.install(|| train_single_threaded(cfg, opts))
 }
 
+/// Where progress is reported from: iterations already done before this phase, and the run's total.
+#[derive(Clone, Copy)]
+struct Phase {
+    offset: u64,
+    total: u64,
+    checkpoints: bool,
+}
+
 fn train_single_threaded(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
     std::fs::create_dir_all(opts.out_dir)
         .with_context(|| format!("creating output folder {}", opts.out_dir.display()))?;
     let (mut setup, fresh) = Setup::new(cfg)?;
-    let mut state = match opts.checkpoint_dir {
-        Some(dir) => checkpoint::load(dir, cfg)?.unwrap_or(fresh),
-        None => fresh,
+    let resumed = match opts.checkpoint_dir {
+        Some(dir) => checkpoint::load(dir, cfg)?,
+        None => None,
     };
-    let mut batcher = Batcher::restore(state.batcher.clone())?;
     let t = &cfg.train;
+    let r = t.restarts;
+    let extra = r.extra_iterations();
+    let mut state = match resumed {
+        Some(state) => state,
+        None if r.is_off() => fresh,
+        None => pick_restart(&mut setup, fresh, r.candidates, r.iterations, opts)?,
+    };
+    let phase = Phase {
+        offset: extra,
+        total: t.iterations + extra,
+        checkpoints: true,
+    };
+    let last_eval = run_until(&mut setup, &mut state, t.iterations, opts, phase)?;
+    let eval = last_eval.unwrap_or_else(|| setup.evaluate(&state));
+    outputs::write_all(opts.out_dir, &setup, &state, &eval)
+}
+
+/// Trains each restart candidate for `iterations` steps and returns the one
+/// whose test model explains the scoring trajectories best (docs/model.md, "Restarts").
+fn pick_restart(
+    setup: &mut Setup,
+    first: State,
+    candidates: usize,
+    iterations: u64,
+    opts: &RunOptions,
+) -> Result<State> {
+    let total = setup.cfg.train.iterations + (candidates as u64 - 1) * iterations;
+    let mut best: Option<(f64, usize, State)> = None;
+    let mut scores = Vec::with_capacity(candidates);
+    let mut next = Some(first);
+    for c in 0..candidates as u64 {
+        let mut state = match next.take() {
+            Some(s) => s,
+            None => setup.fresh_state(c)?,
+        };
+        let phase = Phase {
+            offset: c * iterations,
+            total,
+            checkpoints: false,
+        };
+        run_until(setup, &mut state, iterations, opts, phase)
+            .with_context(|| format!("restart candidate {c}"))?;
+        // A candidate whose likelihood is not a number ranks last.
+        let score = Some(setup.restart_score(&state)).filter(|s| !s.is_nan());
+        let score = score.unwrap_or(f64::NEG_INFINITY);
+        scores.push(score);
+        if best.as_ref().map_or(true, |(b, _, _)| score > *b) {
+            best = Some((score, c as usize, state));
+        }
+    }
+    let (_, chosen, mut state) = best.expect("at least one candidate");
+    eprintln!(
+        "restarts: candidate {chosen} of {candidates} continues (scores {})",
+        scores
+            .iter()
+            .map(|s| format!("{s:.1}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    state.restarts = Some(RestartRecord { scores, chosen });
+    Ok(state)
+}
+
+/// The training loop from `state.iteration` to `until`: forward, backward,
+/// update, and every `eval_every` iterations an evaluation appended to the curve.
+fn run_until(
+    setup: &mut Setup,
+    state: &mut State,
+    until: u64,
+    opts: &RunOptions,
+    phase: Phase,
+) -> Result<Option<evaluation::Evaluation>> {
+    let mut batcher = Batcher::restore(state.batcher.clone())?;
+    let t = setup.cfg.train.clone();
     let dev = dfdx::prelude::Cpu::default();
     let mut last_eval = None;
-    while state.iteration < t.iterations {
+    while state.iteration < until {
         // Forward, backward, update.
         let idx = batcher.next_batch().to_vec();
         setup.model.store = std::mem::take(&mut state.params);
-        let terms = step::train_step(&mut setup, &mut state, &idx, &dev)
+        let terms = step::train_step(setup, state, &idx, &dev)
             .with_context(|| format!("training iteration {}", state.iteration))?;
         state.params = std::mem::take(&mut setup.model.store);
         state.batcher = batcher.state();
         state.iteration += 1;
+        state.update_average(t.ema);
         state.window[0] += terms.train_ll;
         state.window[1] += terms.kl_d;
         state.window[2] += terms.kl_s;
@@ -170,7 +319,7 @@ fn train_single_threaded(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
         // Evaluate and log.
         let mut test_ll = None;
         if state.iteration % t.eval_every == 0 || state.iteration == t.iterations {
-            let eval = setup.evaluate(&state);
+            let eval = setup.evaluate(state);
             test_ll = Some(eval.metrics.test_ll);
             state.curve.push(CurveRow::new(
                 state.iteration,
@@ -188,24 +337,23 @@ fn train_single_threaded(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
         }
 
         // Checkpoint.
-        if let Some(dir) = opts.checkpoint_dir {
+        if let (Some(dir), true) = (opts.checkpoint_dir, phase.checkpoints) {
             if opts.checkpoint_every > 0
                 && state.iteration % opts.checkpoint_every == 0
                 && state.iteration < t.iterations
             {
-                checkpoint::save(dir, cfg, &state)?;
+                checkpoint::save(dir, &setup.cfg, state)?;
             }
         }
         if let Some(report) = opts.progress {
             report(Progress {
-                iteration: state.iteration,
-                total: t.iterations,
+                iteration: phase.offset + state.iteration,
+                total: phase.total,
                 test_ll,
             });
         }
     }
-    let eval = last_eval.unwrap_or_else(|| setup.evaluate(&state));
-    outputs::write_all(opts.out_dir, &setup, &state, &eval)
+    Ok(last_eval)
 }
 
 /// The metrics of the curve row with the highest test log-likelihood, and of the last one.

@@ -81,6 +81,9 @@ pub struct Summary {
     #[serde(rename = "final")]
     pub last: Point,
     pub best: Point,
+    /// With `train.restarts`: each candidate's score and the one kept.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restarts: Option<super::RestartRecord>,
 }
 
 /// Where a result came from: the compact part of [`crate::provenance::Provenance`]
@@ -121,11 +124,12 @@ pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) ->
         provenance: Provenance::collect(),
         last: last.into(),
         best: best.into(),
+        restarts: state.restarts.clone(),
     };
     write_atomic(&dir.join("curve.csv"), curve_csv(&state.curve).as_bytes())?;
     write_atomic(
         &dir.join("params.safetensors"),
-        &state.params.to_safetensors(),
+        &state.test_params().to_safetensors(),
     )?;
     write_atomic(
         &dir.join("segments.csv"),
