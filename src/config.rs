@@ -126,6 +126,21 @@ pub struct TrainConfig {
     /// use it keep their job ids.
     #[serde(skip_serializing_if = "Restarts::is_off")]
     pub restarts: Restarts,
+    /// A data schedule for continuous learning (Sec. III-C); empty = all data
+    /// from the start. Left out of the serialised config while empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub phases: Vec<DataPhase>,
+}
+
+/// One phase of a data schedule (continuous learning, Sec. III-C): from
+/// iteration `start` on, training batches come only from trajectories whose
+/// every segment is one of `skills` (ground-truth skill ids, goal a to goal b
+/// has id a·(G−1) + b − [b > a]), and the Gumbel temperature schedule restarts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DataPhase {
+    pub start: u64,
+    pub skills: Vec<usize>,
 }
 
 /// `candidates` initialisations, each trained `iterations` steps; the one with
@@ -158,6 +173,41 @@ impl Restarts {
     }
 }
 
+/// Phases start at 0, in increasing order, before the end of training, each
+/// with at least one skill; restart candidates stay inside the first phase.
+fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
+    let Some(first) = t.phases.first() else {
+        return Ok(());
+    };
+    let starts: Vec<u64> = t.phases.iter().map(|p| p.start).collect();
+    if first.start != 0
+        || starts.windows(2).any(|w| w[0] >= w[1])
+        || starts.last().is_some_and(|&s| s >= t.iterations)
+    {
+        return Err(bad(
+            "train.phases",
+            format!("starts {starts:?}"),
+            "the first phase starts at 0, later ones in increasing order before train.iterations",
+        ));
+    }
+    if let Some(i) = t.phases.iter().position(|p| p.skills.is_empty()) {
+        return Err(bad(
+            &format!("train.phases[{i}].skills"),
+            "[]",
+            "list the skill ids this phase shows",
+        ));
+    }
+    let first_end = starts.get(1).copied().unwrap_or(t.iterations);
+    if !t.restarts.is_off() && t.restarts.iterations > first_end {
+        return Err(bad(
+            "train.restarts.iterations",
+            t.restarts.iterations,
+            "restart candidates must finish within the first phase",
+        ));
+    }
+    Ok(())
+}
+
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
@@ -184,6 +234,7 @@ impl Default for TrainConfig {
             seed: 0,
             ema: 0.0,
             restarts: Restarts::default(),
+            phases: Vec::new(),
         }
     }
 }
@@ -224,6 +275,8 @@ impl RunConfig {
         v["train"]["ema"] = serde_json::json!(self.train.ema);
         v["train"]["restarts"] =
             serde_json::to_value(self.train.restarts).expect("Restarts serialise to JSON");
+        v["train"]["phases"] =
+            serde_json::to_value(&self.train.phases).expect("phases serialise to JSON");
         v
     }
 
@@ -354,6 +407,7 @@ impl RunConfig {
                 "give >= 1 candidates (1 = no restarts), each trained >= 1 and fewer than train.iterations steps",
             ));
         }
+        validate_phases(t)?;
         if !t.mu_d.is_finite() {
             return Err(bad("train.mu_d", t.mu_d, "must be finite"));
         }

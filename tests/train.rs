@@ -33,6 +33,20 @@ fn tiny_config(dir: &Path, edit: impl FnOnce(&mut serde_json::Value)) -> PathBuf
     path
 }
 
+/// Trains `cfg` into `out`, failing the test with skid's stderr if that fails;
+/// returns that stderr.
+fn train_ok(cfg: &Path, out: &Path) -> String {
+    let o = skid(&[
+        "train",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    stderr(&o)
+}
+
 fn assert_refused(args: &[&str], needle: &str, out_dir: &Path) {
     let o = skid(args);
     assert!(!o.status.success(), "{args:?} should fail");
@@ -145,15 +159,8 @@ fn restarts_keep_the_best_candidate_and_repeat_exactly() {
     });
     let run = |name: &str| {
         let out = tmp.path().join(name);
-        let o = skid(&[
-            "train",
-            "--config",
-            cfg.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        assert!(stderr(&o).contains("restarts: candidate"), "{}", stderr(&o));
+        let log = train_ok(&cfg, &out);
+        assert!(log.contains("restarts: candidate"), "{log}");
         out
     };
     let (a, b) = (run("a"), run("b"));
@@ -190,18 +197,74 @@ fn restarts_keep_the_best_candidate_and_repeat_exactly() {
 }
 
 #[test]
+fn continuous_learning_switches_the_data_and_stores_each_phase() {
+    let tmp = tempfile::tempdir().unwrap();
+    let phases = serde_json::json!([
+        {"start": 0, "skills": [0, 2]},
+        {"start": 8, "skills": [0, 2, 3, 5]},
+        {"start": 16, "skills": [0, 1, 2, 3, 4, 5]}
+    ]);
+    let cfg = tiny_config(tmp.path(), |c| {
+        c["train"]["phases"] = phases.clone();
+        c["train"]["temperature"]["iterations"] = 24.into();
+    });
+    let out = tmp.path().join("out");
+    train_ok(&cfg, &out);
+    let curve = std::fs::read_to_string(out.join("curve.csv")).unwrap();
+    let header: Vec<&str> = curve.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = curve
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let shown: Vec<&str> = rows.iter().map(|r| r[col("shown_skills")]).collect();
+    assert_eq!(shown, ["2", "4", "6"]);
+    // Each row is 7 iterations into its phase, so the restarted temperature repeats.
+    let temps: Vec<&str> = rows.iter().map(|r| r[col("temperature")]).collect();
+    assert!(temps[0] == temps[1] && temps[1] == temps[2], "{temps:?}");
+    assert!(temps[0].parse::<f64>().unwrap() < 1.0);
+    for k in 1..=3 {
+        for f in ["segments.csv", "library.csv", "conditioning.csv"] {
+            assert!(
+                out.join(format!("phase-{k}")).join(f).exists(),
+                "phase-{k}/{f}"
+            );
+        }
+    }
+    // The last phase's snapshot is the final model.
+    assert_eq!(
+        std::fs::read(out.join("phase-3/library.csv")).unwrap(),
+        std::fs::read(out.join("library.csv")).unwrap()
+    );
+    assert_ne!(
+        std::fs::read(out.join("phase-1/library.csv")).unwrap(),
+        std::fs::read(out.join("library.csv")).unwrap()
+    );
+
+    let bad = tiny_config(tmp.path(), |c| {
+        c["train"]["phases"] = serde_json::json!([{"start": 0, "skills": [0, 9]}]);
+    });
+    let out2 = tmp.path().join("out2");
+    assert_refused(
+        &[
+            "train",
+            "--config",
+            bad.to_str().unwrap(),
+            "--out",
+            out2.to_str().unwrap(),
+        ],
+        "train.phases[0].skills",
+        &out2,
+    );
+}
+
+#[test]
 fn outputs_have_the_documented_columns_and_keys() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = tiny_config(tmp.path(), |_| {});
     let out = tmp.path().join("run");
-    let o = skid(&[
-        "train",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    train_ok(&cfg, &out);
     let curve = std::fs::read_to_string(out.join("curve.csv")).unwrap();
     assert!(curve
         .starts_with("iteration,train_ll,test_ll,kl_d,kl_s,temperature,missed_skills,boundary_f1"));

@@ -246,6 +246,9 @@ fn shorten(config: &mut RunConfig, iterations: u64) {
         s.iterations = scale(s.iterations);
     }
     t.restarts.iterations = scale(t.restarts.iterations).max(1);
+    for p in &mut t.phases {
+        p.start = scale(p.start);
+    }
     t.iterations = iterations;
 }
 

@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::RunConfig;
 use crate::data::{self, Batcher, Dataset, Standardizer};
 use crate::evaluation::{self, Metrics};
-use crate::model::preprocess::Inputs;
+use crate::model::preprocess::{Inputs, VelocityScale};
 use crate::model::{AdamW, Priors, Skid};
 pub use checkpoint::CHECKPOINT_FILE;
 pub use outputs::{CurveRow, Summary};
@@ -100,6 +100,10 @@ pub struct Setup {
     pub train: Inputs,
     pub test: Inputs,
     pub model: Skid,
+    /// The velocity scale of p(tau), fitted on the whole training set.
+    vel: VelocityScale,
+    /// Index of the current `train.phases` entry (0 without phases).
+    pub phase: usize,
 }
 
 /// Training trajectories (spread over the training set) that score restarts.
@@ -122,7 +126,12 @@ impl Setup {
             train,
             test,
             model,
+            vel,
+            phase: 0,
         };
+        if !cfg.train.phases.is_empty() {
+            setup.enter_phase(0)?;
+        }
         let state = setup.fresh_state(0)?;
         Ok((setup, state))
     }
@@ -151,6 +160,52 @@ impl Setup {
             ema: None,
             restarts: None,
         })
+    }
+
+    /// The `train.phases` entry that iteration `it` belongs to (None without phases).
+    pub fn phase_for(&self, it: u64) -> Option<usize> {
+        let phases = &self.cfg.train.phases;
+        phases.iter().rposition(|p| p.start <= it)
+    }
+
+    /// The iteration the current phase started at: the temperature schedule
+    /// restarts there (Sec. III-C, "the temperature decay is reset").
+    pub fn phase_start(&self) -> u64 {
+        self.cfg.train.phases.get(self.phase).map_or(0, |p| p.start)
+    }
+
+    /// Training inputs of phase `k`: the trajectories that use only its skills,
+    /// in the units (standardisation, velocity scale) of the whole training set.
+    fn enter_phase(&mut self, k: usize) -> Result<()> {
+        let phase = &self.cfg.train.phases[k];
+        let g = self.data.true_skills;
+        if let Some(&bad) = phase.skills.iter().find(|&&s| s >= g) {
+            anyhow::bail!(
+                "train.phases[{k}].skills: skill id {bad} does not exist; {} has ids 0..{}",
+                self.data.name,
+                g - 1
+            );
+        }
+        let subset = self.data.filter_train(|gt| gt.uses_only(&phase.skills));
+        anyhow::ensure!(
+            !subset.train.is_empty(),
+            "train.phases[{k}]: no training trajectory uses only skills {:?} \
+             (the data need ground truth and such trajectories)",
+            phase.skills
+        );
+        let (d, stdz) = (&self.data, &self.stdz);
+        self.train = Inputs::new(&subset.train, d.steps, d.dim, stdz, Some(self.vel)).0;
+        self.phase = k;
+        Ok(())
+    }
+
+    /// How many true skills the current phase shows (None without phases).
+    fn shown_skills(&self) -> Option<usize> {
+        self.cfg
+            .train
+            .phases
+            .get(self.phase)
+            .map(|p| p.skills.len())
     }
 
     pub fn priors(&self) -> Priors {
@@ -232,6 +287,10 @@ fn train_single_threaded(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
         None if r.is_off() => fresh,
         None => pick_restart(&mut setup, fresh, r.candidates, r.iterations, opts)?,
     };
+    // A resumed run continues in the phase of its last finished iteration.
+    if let Some(k) = setup.phase_for(state.iteration.saturating_sub(1)) {
+        setup.enter_phase(k)?;
+    }
     let phase = Phase {
         offset: extra,
         total: t.iterations + extra,
@@ -239,6 +298,9 @@ fn train_single_threaded(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
     };
     let last_eval = run_until(&mut setup, &mut state, t.iterations, opts, phase)?;
     let eval = last_eval.unwrap_or_else(|| setup.evaluate(&state));
+    if !t.phases.is_empty() {
+        outputs::write_phase(opts.out_dir, setup.phase, &setup, &eval)?;
+    }
     outputs::write_all(opts.out_dir, &setup, &state, &eval)
 }
 
@@ -302,6 +364,17 @@ fn run_until(
     let dev = dfdx::prelude::Cpu::default();
     let mut last_eval = None;
     while state.iteration < until {
+        // Continuous learning: at a phase change, store the finished phase's
+        // model and switch the training data.
+        if let Some(k) = setup
+            .phase_for(state.iteration)
+            .filter(|&k| k != setup.phase)
+        {
+            let eval = setup.evaluate(state);
+            outputs::write_phase(opts.out_dir, setup.phase, setup, &eval)?;
+            setup.enter_phase(k)?;
+            batcher = Batcher::new(setup.train.n, t.batch, derive_seed(t.seed, 1000 + k as u64))?;
+        }
         // Forward, backward, update.
         let idx = batcher.next_batch().to_vec();
         setup.model.store = std::mem::take(&mut state.params);
@@ -321,12 +394,14 @@ fn run_until(
         if state.iteration % t.eval_every == 0 || state.iteration == t.iterations {
             let eval = setup.evaluate(state);
             test_ll = Some(eval.metrics.test_ll);
-            state.curve.push(CurveRow::new(
+            let mut row = CurveRow::new(
                 state.iteration,
                 &state.window,
                 terms.temperature,
                 &eval.metrics,
-            ));
+            );
+            row.shown_skills = setup.shown_skills();
+            state.curve.push(row);
             state.window = [0.0; 4];
             // The curve so far, for anyone watching a long run; rewritten at the end.
             outputs::write_atomic(
@@ -380,6 +455,7 @@ impl CurveRow {
             segment_accuracy: m.segment_accuracy,
             label_accuracy: m.label_accuracy,
             conditioning_error: m.conditioning_error,
+            shown_skills: None,
         }
     }
 }

@@ -43,6 +43,9 @@ pub struct CurveRow {
     pub segment_accuracy: Option<f64>,
     pub label_accuracy: Option<f64>,
     pub conditioning_error: Option<f64>,
+    /// Continuous learning: how many true skills the training data showed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shown_skills: Option<usize>,
 }
 
 /// The metrics reported for one point of the run.
@@ -131,6 +134,16 @@ pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) ->
         &dir.join("params.safetensors"),
         &state.test_params().to_safetensors(),
     )?;
+    write_snapshot(dir, setup, eval)?;
+    // summary.json last: its presence marks a complete run.
+    write_atomic(
+        &dir.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )
+}
+
+/// The test model's segmentations, library and conditioning.
+fn write_snapshot(dir: &Path, setup: &Setup, eval: &Evaluation) -> Result<()> {
     write_atomic(
         &dir.join("segments.csv"),
         segments_csv(setup, eval).as_bytes(),
@@ -142,22 +155,28 @@ pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) ->
     write_atomic(
         &dir.join("conditioning.csv"),
         conditioning_csv(eval).as_bytes(),
-    )?;
-    // summary.json last: its presence marks a complete run.
-    write_atomic(
-        &dir.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
     )
+}
+
+/// Continuous learning: the model at the end of phase `phase` (0-based) in
+/// `phase-<phase + 1>/` (docs/figures.md, the Fig. 7 B contract).
+pub fn write_phase(dir: &Path, phase: usize, setup: &Setup, eval: &Evaluation) -> Result<()> {
+    let sub = dir.join(format!("phase-{}", phase + 1));
+    std::fs::create_dir_all(&sub).with_context(|| format!("creating {}", sub.display()))?;
+    write_snapshot(&sub, setup, eval)
 }
 
 fn opt<T: std::fmt::Display>(v: &Option<T>) -> String {
     v.as_ref().map_or(String::new(), |v| v.to_string())
 }
 
+/// `curve.csv`; the `shown_skills` column appears only for continuous-learning runs.
 pub fn curve_csv(curve: &[CurveRow]) -> String {
-    let mut s = String::from("iteration,train_ll,test_ll,kl_d,kl_s,temperature,missed_skills,boundary_f1,segment_accuracy,label_accuracy,conditioning_error\n");
+    let phased = curve.iter().any(|r| r.shown_skills.is_some());
+    let mut s = String::from("iteration,train_ll,test_ll,kl_d,kl_s,temperature,missed_skills,boundary_f1,segment_accuracy,label_accuracy,conditioning_error");
+    s.push_str(if phased { ",shown_skills\n" } else { "\n" });
     for r in curve {
-        let _ = writeln!(
+        let _ = write!(
             s,
             "{},{},{},{},{},{},{},{},{},{},{}",
             r.iteration,
@@ -172,6 +191,10 @@ pub fn curve_csv(curve: &[CurveRow]) -> String {
             opt(&r.label_accuracy),
             opt(&r.conditioning_error)
         );
+        if phased {
+            let _ = write!(s, ",{}", opt(&r.shown_skills));
+        }
+        s.push('\n');
     }
     s
 }

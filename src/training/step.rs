@@ -19,7 +19,8 @@ pub struct Terms {
 pub fn train_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu) -> Result<Terms> {
     let t = &setup.cfg.train;
     let it = state.iteration;
-    let temperature = t.temperature.cosine(it);
+    // The temperature schedule restarts with each data phase (Sec. III-C).
+    let temperature = t.temperature.cosine(it - setup.phase_start());
     let (c_d, c_s) = (t.c_d.linear(it), t.c_s.linear(it));
     let (x, p) = setup.train.gather(idx);
     let (b, k) = (idx.len(), t.k_samples);
