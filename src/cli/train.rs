@@ -5,13 +5,19 @@ use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::config::RunConfig;
+use crate::data::{recordings, DataConfig, DataSource};
 use crate::training::{self, Progress, RunOptions};
 
 #[derive(clap::Args, Debug)]
 pub struct TrainArgs {
-    /// Data set preset with its Table I hyperparameters: synthetic-1d, synthetic-3d.
+    /// Data set preset with its Table I hyperparameters: synthetic-1d, synthetic-3d,
+    /// hri-2d-standin, teaching-2d-standin (the last two are simulated stand-ins).
     #[arg(long, default_value = "synthetic-1d")]
     dataset: String,
+    /// Train on recorded demonstrations from this CSV file (long layout, see
+    /// docs/data.md) instead of the preset's data; hyperparameters stay the preset's.
+    #[arg(long, value_name = "FILE")]
+    data_csv: Option<PathBuf>,
     /// A JSON or YAML file with a full RunConfig (replaces --dataset).
     #[arg(long)]
     config: Option<PathBuf>,
@@ -43,6 +49,9 @@ pub fn run(args: TrainArgs) -> Result<()> {
         Some(path) => load_config(path)?,
         None => RunConfig::preset(&args.dataset)?,
     };
+    if let Some(path) = &args.data_csv {
+        cfg.data = DataConfig::recordings(&path.to_string_lossy());
+    }
     if let Some(seed) = args.seed {
         cfg.train.seed = seed;
     }
@@ -56,6 +65,10 @@ pub fn run(args: TrainArgs) -> Result<()> {
         cfg.train.eval_every = e;
     }
     cfg.validate()?;
+    if let DataSource::Csv(csv) = &cfg.data.source {
+        // A malformed file is rejected here, with its row and column, before any work.
+        recordings::load_csv(std::path::Path::new(&csv.path))?;
+    }
     if args.print_config {
         println!("{}", serde_json::to_string_pretty(&cfg)?);
         return Ok(());

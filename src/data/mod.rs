@@ -1,26 +1,40 @@
 //! Data sets of the paper (Sec. III) with their ground truth, the smooth
 //! augmentation of Eq. (augmentation), standardisation and seeded batching.
 //!
-//! A data set is a pure function of its [`DataConfig`] (which holds the data seed).
-//! `presets` names the data sets and validates configs; `synthetic` generates them
-//! from `minjerk` segments and the `augment`ation; `standardize`, `batch` and the
-//! training-subset filter prepare them for training.
+//! A data set is a pure function of its [`DataConfig`] (which holds the data seed),
+//! and of the file it names for recordings. `presets` names the data sets and
+//! validates configs; `synthetic` generates the two synthetic sets from `minjerk`
+//! segments and the `augment`ation; `hri` and `teaching` simulate stand-ins of the
+//! two recorded sets with the person of `human`; `recordings` reads real ones from
+//! CSV; `resample` brings recordings to T steps. `standardize`, `batch` and the
+//! training-subset filter prepare a data set for training. `docs/data.md` describes
+//! every generator and parameter.
 
 pub mod augment;
 pub mod batch;
+pub mod hri;
+pub mod human;
 pub mod minjerk;
 pub mod presets;
+pub mod recordings;
+pub mod resample;
 pub mod standardize;
 mod subset;
 pub mod synthetic;
+pub mod teaching;
 
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
+use thiserror::Error;
+
 use crate::config::ConfigError;
 
 pub use augment::Augmenter;
+pub use hri::HriConfig;
+pub use human::HumanVariation;
+pub use recordings::{CsvConfig, CsvError};
 pub use batch::{BatchError, Batcher, BatcherState};
 pub use presets::PRESETS;
 pub use standardize::Standardizer;
@@ -43,7 +57,15 @@ pub struct DataConfig {
 #[serde(deny_unknown_fields, rename_all = "kebab-case", tag = "kind")]
 pub enum DataSource {
     Synthetic(SyntheticConfig),
+    /// Simulated stand-in of the paper's 2-D HRI recordings.
+    HriStandin(HriConfig),
+    /// Simulated stand-in of the paper's 2-D teaching recordings.
+    TeachingStandin(TeachingConfig),
+    /// Recorded demonstrations from a CSV file.
+    Csv(CsvConfig),
 }
+
+pub use teaching::TeachingConfig;
 
 /// Parameters of the synthetic generator (Sec. III, "1D Synthetic"): minimum-jerk
 /// segments through noisy goals, then the smooth augmentation.
@@ -96,8 +118,21 @@ pub struct Dataset {
     pub test: Vec<Trajectory>,
     /// Goal positions in raw units (for missed skills), if known.
     pub goal_positions: Vec<Vec<f64>>,
-    /// Number of distinct ground-truth skills, if known (G (G − 1) for G goals).
+    /// Range of the ground-truth skill ids (G (G − 1) for G goals; 0 if unknown).
     pub true_skills: usize,
+    /// The skill ids the task can produce, sorted: all G (G − 1) for the synthetic
+    /// and teaching sets, the task cycle's transitions for HRI. Missed skills count
+    /// only these.
+    pub task_skills: Vec<usize>,
+}
+
+/// Why a data set could not be made: a bad config, or a bad recordings file.
+#[derive(Debug, Error, PartialEq)]
+pub enum DataError {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error("malformed recordings: {0}")]
+    Csv(#[from] CsvError),
 }
 
 /// Skill id of the transition from goal `a` to goal `b` among `g` goals: a (g − 1) + (b − [b > a]).
@@ -111,23 +146,51 @@ impl DataConfig {
     pub fn synthetic(&self) -> Option<&SyntheticConfig> {
         match &self.source {
             DataSource::Synthetic(s) => Some(s),
+            _ => None,
         }
     }
 
     pub fn synthetic_mut(&mut self) -> Option<&mut SyntheticConfig> {
         match &mut self.source {
             DataSource::Synthetic(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// Goal positions of a generator that has them (not recordings).
+    pub fn goals(&self) -> Option<&[Vec<f64>]> {
+        match &self.source {
+            DataSource::Synthetic(s) => Some(&s.goals),
+            DataSource::HriStandin(h) => Some(&h.goals),
+            DataSource::TeachingStandin(t) => Some(&t.goals),
+            DataSource::Csv(_) => None,
         }
     }
 }
 
 /// Generates the data set described by `cfg`: a pure function of the config
-/// (which holds the data seed). Rejects an invalid config first.
-pub fn generate(cfg: &DataConfig) -> Result<Dataset, ConfigError> {
+/// (which holds the data seed) and, for recordings, of the file. Rejects an invalid
+/// config, then a malformed file, before any work.
+pub fn generate(cfg: &DataConfig) -> Result<Dataset, DataError> {
     cfg.validate()?;
-    match &cfg.source {
-        DataSource::Synthetic(syn) => Ok(synthetic::generate_synthetic(cfg, syn)),
+    Ok(match &cfg.source {
+        DataSource::Synthetic(syn) => synthetic::generate_synthetic(cfg, syn),
+        DataSource::HriStandin(h) => hri::generate_hri(cfg, h),
+        DataSource::TeachingStandin(t) => teaching::generate_teaching(cfg, t),
+        DataSource::Csv(c) => recordings::generate_csv(cfg, c)?,
+    })
+}
+
+/// d_min: the smallest Euclidean distance between two of `goals`.
+pub fn min_distance(goals: &[Vec<f64>]) -> f64 {
+    let mut d_min = f64::INFINITY;
+    for (i, a) in goals.iter().enumerate() {
+        for b in &goals[i + 1..] {
+            let d2: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
+            d_min = d_min.min(d2.sqrt());
+        }
     }
+    d_min
 }
 
 /// An RNG stream derived from `seed` for one purpose (`domain`) and one item

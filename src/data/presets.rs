@@ -1,12 +1,14 @@
 //! Named data sets with the constants that made 1-D learnable (design note,
-//! "What a check implementation found", item 5), and the checks that reject
-//! impossible data configs.
+//! "What a check implementation found", item 5), the stand-ins of the two recorded
+//! data sets, and the checks that reject impossible data configs.
 
-use super::{DataConfig, DataSource, SyntheticConfig};
+use std::path::Path;
+
+use super::{min_distance, CsvConfig, DataConfig, DataSource, HriConfig, HumanVariation, SyntheticConfig, TeachingConfig};
 use crate::config::ConfigError;
 
-/// Names accepted by [`DataConfig::preset`].
-pub const PRESETS: [&str; 2] = ["synthetic-1d", "synthetic-3d"];
+/// Names accepted by [`DataConfig::preset`]; the stand-ins say so in their names.
+pub const PRESETS: [&str; 4] = ["synthetic-1d", "synthetic-3d", "hri-2d-standin", "teaching-2d-standin"];
 
 /// T of the paper (Sec. III-A).
 const STEPS: usize = 200;
@@ -22,15 +24,17 @@ fn bad(field: &str, value: impl std::fmt::Display, fix: &str) -> ConfigError {
 impl DataConfig {
     /// The named data set with data seed 0.
     pub fn preset(name: &str) -> Result<Self, ConfigError> {
-        let goals = match name {
-            "synthetic-1d" => vec![vec![-1.0], vec![0.0], vec![1.0]],
+        let source = match name {
+            "synthetic-1d" => DataSource::Synthetic(SyntheticConfig::paper(vec![vec![-1.0], vec![0.0], vec![1.0]])),
             // Regular tetrahedron: alternate corners of the cube ±1, all 6 distances 2√2.
-            "synthetic-3d" => vec![
+            "synthetic-3d" => DataSource::Synthetic(SyntheticConfig::paper(vec![
                 vec![1.0, 1.0, 1.0],
                 vec![1.0, -1.0, -1.0],
                 vec![-1.0, 1.0, -1.0],
                 vec![-1.0, -1.0, 1.0],
-            ],
+            ])),
+            "hri-2d-standin" => DataSource::HriStandin(HriConfig::paper()),
+            "teaching-2d-standin" => DataSource::TeachingStandin(TeachingConfig::paper()),
             _ => {
                 return Err(bad(
                     "data.name",
@@ -43,8 +47,20 @@ impl DataConfig {
             name: name.into(),
             seed: 0,
             steps: STEPS,
-            source: DataSource::Synthetic(SyntheticConfig::paper(goals)),
+            source,
         })
+    }
+
+    /// The recordings in the CSV file `path`, named `csv:<file stem>`, prepared with
+    /// [`CsvConfig::new`]'s defaults (T = 200, no augmentation).
+    pub fn recordings(path: &str) -> Self {
+        let stem = Path::new(path).file_stem().map_or(path.into(), |s| s.to_string_lossy());
+        Self {
+            name: format!("csv:{stem}"),
+            seed: 0,
+            steps: STEPS,
+            source: DataSource::Csv(CsvConfig::new(path)),
+        }
     }
 
     /// Rejects values no generator can use, naming the field and the fix.
@@ -58,7 +74,170 @@ impl DataConfig {
         }
         match &self.source {
             DataSource::Synthetic(s) => s.validate(self.steps),
+            DataSource::HriStandin(h) => h.validate(),
+            DataSource::TeachingStandin(t) => t.validate(),
+            DataSource::Csv(c) => c.validate(),
         }
+    }
+}
+
+/// `v` must be finite and >= 0.
+fn non_negative(field: &str, v: f64, what: &str) -> Result<(), ConfigError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, v, &format!("must be a finite {what} >= 0")))
+    }
+}
+
+/// `v` must be finite and > 0.
+fn positive(field: &str, v: f64, what: &str) -> Result<(), ConfigError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, v, &format!("must be a finite {what} > 0")))
+    }
+}
+
+/// A [lo, hi] range with min <= lo <= hi, both finite.
+fn range(field: &str, [lo, hi]: [f64; 2], min: f64, example: &str) -> Result<(), ConfigError> {
+    if lo.is_finite() && hi.is_finite() && min <= lo && lo <= hi {
+        Ok(())
+    } else {
+        Err(bad(field, format!("[{lo}, {hi}]"), &format!("need finite {min} <= lo <= hi, e.g. {example}")))
+    }
+}
+
+fn at_least(field: &str, v: usize, min: usize, fix: &str) -> Result<(), ConfigError> {
+    if v >= min {
+        Ok(())
+    } else {
+        Err(bad(field, v, fix))
+    }
+}
+
+/// At least 2 distinct, finite goals of one dimension >= 1.
+fn validate_goals(field: &str, goals: &[Vec<f64>]) -> Result<(), ConfigError> {
+    let shown = || format!("{goals:?}");
+    if goals.len() < 2 {
+        return Err(bad(field, shown(), "give at least 2 goals: a skill moves between two"));
+    }
+    let dim = goals[0].len();
+    if dim == 0 || goals.iter().any(|g| g.len() != dim) {
+        return Err(bad(field, shown(), "every goal needs the same number (>= 1) of coordinates"));
+    }
+    if goals.iter().flatten().any(|x| !x.is_finite()) {
+        return Err(bad(field, shown(), "goal coordinates must be finite"));
+    }
+    if min_distance(goals) <= 0.0 {
+        return Err(bad(field, shown(), "goals must be distinct (d_min = 0)"));
+    }
+    Ok(())
+}
+
+impl HumanVariation {
+    /// Checks under `prefix` (e.g. `data.source.human`).
+    pub fn validate(&self, prefix: &str) -> Result<(), ConfigError> {
+        let f = |name: &str| format!("{prefix}.{name}");
+        positive(&f("sample_rate"), self.sample_rate, "rate in Hz")?;
+        if !(self.duration.is_finite() && self.duration >= 0.1) {
+            return Err(bad(&f("duration"), self.duration, "a human movement lasts at least 0.1 s; use e.g. 0.8"));
+        }
+        for (name, v) in [
+            ("duration_spread", self.duration_spread),
+            ("tempo_spread", self.tempo_spread),
+            ("placement_std", self.placement_std),
+            ("via_std", self.via_std),
+            ("tracking_std", self.tracking_std),
+        ] {
+            non_negative(&f(name), v, "spread")?;
+        }
+        range(&f("dwell"), self.dwell, 0.0, "[0.3, 0.9]")?;
+        let [mean, std] = self.overshoot;
+        if !(mean.is_finite() && mean.abs() < 0.5 && std.is_finite() && std >= 0.0) {
+            return Err(bad(&f("overshoot"), format!("[{mean}, {std}]"), "give [mean, std] with |mean| < 0.5 and std >= 0, e.g. [0.04, 0.04]"));
+        }
+        let p = self.hesitation_probability;
+        if !(0.0..=1.0).contains(&p) {
+            return Err(bad(&f("hesitation_probability"), p, "a probability in [0, 1]"));
+        }
+        range(&f("hesitation_at"), self.hesitation_at, 0.0, "[0.75, 0.9]")?;
+        if self.hesitation_at[1] >= 1.0 {
+            return Err(bad(&f("hesitation_at"), self.hesitation_at[1], "a hesitation happens before the goal: keep hi < 1"));
+        }
+        range(&f("hesitation_pause"), self.hesitation_pause, f64::MIN, "[-0.05, 0.25]")
+    }
+}
+
+impl HriConfig {
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        validate_goals("data.source.goals", &self.goals)?;
+        let g = self.goals.len();
+        let task = &self.task;
+        let wraps = task.len() >= 2 && task.iter().zip(task.iter().cycle().skip(1)).all(|(a, b)| a != b);
+        if !wraps || task.iter().any(|&k| k >= g) {
+            return Err(bad("data.source.task", format!("{task:?}"), &format!("list >= 2 goal indices below {g}, none equal to the next (the last moves on to the first)")));
+        }
+        at_least("data.source.cycles", self.cycles, 1, "an execution runs the task at least once")?;
+        at_least("data.source.executions", self.executions, 1, "cut from at least 1 execution")?;
+        at_least("data.source.cuts", self.cuts, 1, "make at least 1 cut")?;
+        at_least("data.source.train_trajectories", self.train_trajectories, 1, "make at least 1 training trajectory")?;
+        if self.test_trajectories > 0 {
+            at_least("data.source.test_executions", self.test_executions, 1, "a test set needs at least 1 held-out execution")?;
+            at_least("data.source.test_cuts", self.test_cuts, 1, "a test set needs at least 1 cut")?;
+        }
+        let visits = self.cycles * task.len() + 1;
+        let [lo, hi] = self.goals_per_cut;
+        if !(2 <= lo && lo <= hi && hi <= visits) {
+            return Err(bad("data.source.goals_per_cut", format!("[{lo}, {hi}]"), &format!("need 2 <= lo <= hi <= {visits} (the goal visits of one execution)")));
+        }
+        non_negative("data.source.augmentation_std", self.augmentation_std, "fraction of d_min")?;
+        self.human.validate("data.source.human")
+    }
+}
+
+impl TeachingConfig {
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        validate_goals("data.source.goals", &self.goals)?;
+        let mut sorted = self.boxes.clone();
+        sorted.sort_unstable();
+        sorted.dedup();
+        if self.boxes.is_empty() || self.boxes.contains(&0) || sorted.len() != self.boxes.len() {
+            return Err(bad("data.source.boxes", format!("{:?}", self.boxes), "list distinct box counts >= 1, e.g. [1, 2, 3]"));
+        }
+        let counts = self.boxes.len();
+        at_least("data.source.demonstrations", self.demonstrations, counts, "simulate at least one demonstration per box count")?;
+        at_least("data.source.train_per_count", self.train_per_count, 1, "make at least 1 training trajectory per box count")?;
+        if self.test_per_count > 0 {
+            at_least("data.source.test_demonstrations", self.test_demonstrations, counts, "a test set needs one held-out demonstration per box count")?;
+        }
+        positive("data.source.carry_slowdown", self.carry_slowdown, "factor")?;
+        range("data.source.edge_dwell", self.edge_dwell, 0.0, "[0.1, 0.4]")?;
+        non_negative("data.source.augmentation_std", self.augmentation_std, "fraction of d_min")?;
+        self.human.validate("data.source.human")
+    }
+}
+
+impl CsvConfig {
+    /// Checks the fields and that the file exists; its contents are checked when it is read.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if !Path::new(&self.path).is_file() {
+            return Err(bad("data.source.path", &self.path, "no such file; give the CSV's path relative to the working directory"));
+        }
+        let f = self.test_fraction;
+        if !(f > 0.0 && f < 1.0) {
+            return Err(bad("data.source.test_fraction", f, "hold out a fraction in (0, 1) of the demonstrations, e.g. 0.1"));
+        }
+        for (field, n) in [("data.source.train_trajectories", self.train_trajectories), ("data.source.test_trajectories", self.test_trajectories)] {
+            if n == Some(0) {
+                return Err(bad(field, 0, "give at least 1, or leave it out to use the demonstrations unaugmented"));
+            }
+        }
+        non_negative("data.source.augmentation_std", self.augmentation_std, "std in the file's units")?;
+        if self.augmentation_std > 0.0 && self.train_trajectories.is_none() && self.test_trajectories.is_none() {
+            return Err(bad("data.source.augmentation_std", self.augmentation_std, "augmentation needs train_trajectories (and test_trajectories) to say how many copies to make"));
+        }
+        Ok(())
     }
 }
 
@@ -84,19 +263,12 @@ impl SyntheticConfig {
 
     /// d_min: the smallest Euclidean distance between two goals.
     pub fn min_goal_distance(&self) -> f64 {
-        let mut d_min = f64::INFINITY;
-        for (i, a) in self.goals.iter().enumerate() {
-            for b in &self.goals[i + 1..] {
-                let d2: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
-                d_min = d_min.min(d2.sqrt());
-            }
-        }
-        d_min
+        min_distance(&self.goals)
     }
 
     /// Checks for trajectories of `steps` steps.
     pub fn validate(&self, steps: usize) -> Result<(), ConfigError> {
-        self.validate_goals()?;
+        validate_goals("data.source.goals", &self.goals)?;
         for (field, v) in [
             ("data.source.goal_noise", self.goal_noise),
             ("data.source.augmentation_std", self.augmentation_std),
@@ -115,33 +287,6 @@ impl SyntheticConfig {
         }
         self.validate_counts()?;
         self.validate_shortest_segment(steps)
-    }
-
-    fn validate_goals(&self) -> Result<(), ConfigError> {
-        let field = "data.source.goals";
-        let shown = || format!("{:?}", self.goals);
-        if self.goals.len() < 2 {
-            return Err(bad(
-                field,
-                shown(),
-                "give at least 2 goals: a skill moves between two",
-            ));
-        }
-        let dim = self.dim();
-        if dim == 0 || self.goals.iter().any(|g| g.len() != dim) {
-            return Err(bad(
-                field,
-                shown(),
-                "every goal needs the same number (>= 1) of coordinates",
-            ));
-        }
-        if self.goals.iter().flatten().any(|x| !x.is_finite()) {
-            return Err(bad(field, shown(), "goal coordinates must be finite"));
-        }
-        if self.min_goal_distance() <= 0.0 {
-            return Err(bad(field, shown(), "goals must be distinct (d_min = 0)"));
-        }
-        Ok(())
     }
 
     fn validate_counts(&self) -> Result<(), ConfigError> {
@@ -237,14 +382,14 @@ mod tests {
 
     #[test]
     fn unknown_names_list_the_presets() {
-        for name in ["hri-2d-standin", "teaching-2d-standin", "synthetic-2d", ""] {
+        for name in ["hri-2d", "teaching", "synthetic-2d", ""] {
             let e = DataConfig::preset(name).unwrap_err();
             assert_eq!(
                 e,
                 ConfigError {
                     field: "data.name".into(),
                     value: name.into(),
-                    fix: "use one of: synthetic-1d, synthetic-3d".into()
+                    fix: "use one of: synthetic-1d, synthetic-3d, hri-2d-standin, teaching-2d-standin".into()
                 }
             );
         }

@@ -30,6 +30,7 @@ impl Dataset {
             test: self.test.clone(),
             goal_positions: self.goal_positions.clone(),
             true_skills: self.true_skills,
+            task_skills: self.task_skills.clone(),
         }
     }
 }

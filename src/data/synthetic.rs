@@ -40,6 +40,7 @@ pub fn generate_synthetic(cfg: &DataConfig, syn: &SyntheticConfig) -> Dataset {
         test: split(TEST_STREAM, syn.test_per_count),
         goal_positions: syn.goals.clone(),
         true_skills: g * (g - 1),
+        task_skills: (0..g * (g - 1)).collect(),
     }
 }
 

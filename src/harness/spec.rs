@@ -519,6 +519,11 @@ pub(crate) fn merge(
         ));
     }
     let merged = match (base, &node.value) {
+        (J::Object(obj), Value::Map(entries)) if switches_kind(obj, entries) => {
+            // Another variant of a tagged enum (`data.source.kind: csv`) has other
+            // fields: it replaces the preset's whole, and deserialising checks them.
+            node.to_json()
+        }
         (J::Object(obj), Value::Map(entries)) => {
             let mut out = obj.clone();
             for (k, v) in entries {
@@ -586,6 +591,16 @@ pub(crate) fn merge(
     };
     set_at.push((path.to_string(), node.loc));
     Ok(merged)
+}
+
+/// True if `entries` set the `kind` tag of the preset mapping `obj` to another variant.
+fn switches_kind(obj: &serde_json::Map<String, J>, entries: &[(Key, Node)]) -> bool {
+    let Some(J::String(old)) = obj.get("kind") else {
+        return false;
+    };
+    entries
+        .iter()
+        .any(|(k, v)| k.name == "kind" && matches!(&v.value, Value::Str(s) if s != old))
 }
 
 /// The value at a dotted `path` of `tree`, or a problem naming the first unknown segment.
