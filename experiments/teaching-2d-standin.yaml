@@ -4,8 +4,14 @@
 # src/data/teaching.rs simulates 223 such demonstrations with a simulated person
 # and augments them to 5,000 per box count; docs/data.md lists every parameter.
 # All hyperparameters are Table I's 2D teaching column (preset
-# `teaching-2d-standin`), so the spec changes nothing but the run count.
+# `teaching-2d-standin`), so the spec changes only the run count and the two
+# procedure choices below.
+# As in synthetic-1d.yaml: averaged test model and 5 restarts of 1,000
+# iterations (docs/model.md, "Restarts", "Averaged test model").
 description: 2-D teaching stand-in (simulated, not the paper's recordings), Table I hyperparameters, 10 runs (Figs. 5, 6).
 dataset: teaching-2d-standin
 seeds: 10
 eval_every: 500
+train:
+  ema: 0.998
+  restarts: {candidates: 5, iterations: 1000}
