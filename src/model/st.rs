@@ -45,7 +45,8 @@ fn lerp_at<F: Float>(pos: F, n: usize) -> (usize, F, bool) {
     if pos >= hi {
         return (n.saturating_sub(2), F::one(), false);
     }
-    let j = pos.floor().to_usize().unwrap().min(n - 2);
+    // pos > 0 here, so truncation is floor (and avoids a libm call).
+    let j = pos.to_usize().unwrap().min(n - 2);
     (j, pos - F::from(j).unwrap(), true)
 }
 
@@ -53,8 +54,9 @@ fn lerp_at<F: Float>(pos: F, n: usize) -> (usize, F, bool) {
 pub fn extract_forward<F: Float>(tau: &[F], a: F, b: F, dims: Dims, out: &mut [F]) {
     let Dims { steps, sub, dim } = dims;
     let (pa, pb) = to_steps(a, b, steps);
+    let l1 = F::from(sub - 1).unwrap();
     for j in 0..sub {
-        let s = pa + (pb - pa) * F::from(j).unwrap() / F::from(sub - 1).unwrap();
+        let s = pa + (pb - pa) * F::from(j).unwrap() / l1;
         let (i, f, _) = lerp_at(s, steps);
         for d in 0..dim {
             out[j * dim + d] = tau[i * dim + d] * (F::one() - f) + tau[(i + 1) * dim + d] * f;
@@ -163,6 +165,26 @@ fn window<F: Float>(t: usize, pa: F, pb: F, edges: Edges, sub: usize) -> Win<F> 
     }
 }
 
+/// The steps whose window weight or its derivatives can be non-zero: a superset of
+/// `A − 1/2 < t < B + 1/2` (the ramps of [`window`]) with a step of slack either side,
+/// so skipping the rest changes no value. Non-finite bounds give every step.
+fn span<F: Float>(pa: F, pb: F, edges: Edges, steps: usize) -> std::ops::Range<usize> {
+    if !(pa.is_finite() && pb.is_finite()) {
+        return 0..steps;
+    }
+    let half = F::from(0.5).unwrap();
+    let clamp = |x: F| x.max(F::zero()).min(F::from(steps).unwrap()).to_usize().unwrap();
+    let start = match edges.open_start {
+        true => 0,
+        false => clamp(pa - half).saturating_sub(1),
+    };
+    let end = match edges.open_end {
+        true => steps,
+        false => (clamp(pb + half) + 2).min(steps),
+    };
+    start..end.max(start)
+}
+
 /// Insert: `out[t, d] += w(t) * x_hat(u(t))` for the window `[a, b)`; returns nothing,
 /// accumulating into `canvas` (T × D) so iterations sum.
 pub fn insert_forward<F: Float>(
@@ -175,7 +197,7 @@ pub fn insert_forward<F: Float>(
 ) {
     let Dims { steps, sub, dim } = dims;
     let (pa, pb) = to_steps(a, b, steps);
-    for t in 0..steps {
+    for t in span(pa, pb, edges, steps) {
         let win = window(t, pa, pb, edges, sub);
         if win.w == F::zero() {
             continue;
@@ -202,7 +224,7 @@ pub fn insert_backward<F: Float>(
     let (pa, pb) = to_steps(a, b, steps);
     let scale = F::from(steps - 1).unwrap();
     let (mut ga, mut gb) = (F::zero(), F::zero());
-    for t in 0..steps {
+    for t in span(pa, pb, edges, steps) {
         let win = window(t, pa, pb, edges, sub);
         if win.w == F::zero() && win.dw_da == F::zero() && win.dw_db == F::zero() {
             continue;
