@@ -10,6 +10,7 @@ pub mod data;
 pub mod evaluation;
 pub mod figures;
 pub mod harness;
+pub mod malloc;
 pub mod model;
 pub mod objective;
 pub mod provenance;
