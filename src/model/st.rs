@@ -45,8 +45,9 @@ fn lerp_at<F: Float>(pos: F, n: usize) -> (usize, F, bool) {
     if pos >= hi {
         return (n.saturating_sub(2), F::one(), false);
     }
-    // pos > 0 here, so truncation is floor (and avoids a libm call).
-    let j = pos.to_usize().unwrap().min(n - 2);
+    // pos > 0 here, so truncation is floor (and avoids a libm call); the signed
+    // conversion is one instruction where the unsigned one is a branchy sequence.
+    let j = (pos.to_isize().unwrap() as usize).min(n - 2);
     (j, pos - F::from(j).unwrap(), true)
 }
 
@@ -173,7 +174,7 @@ fn span<F: Float>(pa: F, pb: F, edges: Edges, steps: usize) -> std::ops::Range<u
         return 0..steps;
     }
     let half = F::from(0.5).unwrap();
-    let clamp = |x: F| x.max(F::zero()).min(F::from(steps).unwrap()).to_usize().unwrap();
+    let clamp = |x: F| x.max(F::zero()).min(F::from(steps).unwrap()).to_isize().unwrap() as usize;
     let start = match edges.open_start {
         true => 0,
         false => clamp(pa - half).saturating_sub(1),
@@ -195,6 +196,20 @@ pub fn insert_forward<F: Float>(
     dims: Dims,
     canvas: &mut [F],
 ) {
+    insert_scaled(x_hat, a, b, edges, dims, F::one(), canvas);
+}
+
+/// [`insert_forward`] with each contribution multiplied by `scale` (the t_eps mask)
+/// before it is added: `out[t, d] += scale * (w(t) * x_hat(u(t)))`.
+fn insert_scaled<F: Float>(
+    x_hat: &[F],
+    a: F,
+    b: F,
+    edges: Edges,
+    dims: Dims,
+    scale: F,
+    canvas: &mut [F],
+) {
     let Dims { steps, sub, dim } = dims;
     let (pa, pb) = to_steps(a, b, steps);
     for t in span(pa, pb, edges, steps) {
@@ -205,7 +220,7 @@ pub fn insert_forward<F: Float>(
         let (j, f, _) = lerp_at(win.u, sub);
         for d in 0..dim {
             let v = x_hat[j * dim + d] * (F::one() - f) + x_hat[(j + 1) * dim + d] * f;
-            canvas[t * dim + d] = canvas[t * dim + d] + win.w * v;
+            canvas[t * dim + d] = canvas[t * dim + d] + scale * (win.w * v);
         }
     }
 }
@@ -368,19 +383,15 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
     let mut canvas = vec![0f32; m * row_out];
     for (xv, av, bv, _, _, _, edges, scale) in &saved {
         for r in (0..m).filter(|&r| scale[r] != 0.0) {
-            let mut c = vec![0f32; row_out];
-            insert_forward(
+            insert_scaled(
                 &xv[r * row_in..(r + 1) * row_in],
                 av[r],
                 bv[r],
                 edges[r],
                 dims,
-                &mut c,
+                scale[r],
+                &mut canvas[r * row_out..(r + 1) * row_out],
             );
-            canvas[r * row_out..(r + 1) * row_out]
-                .iter_mut()
-                .zip(c)
-                .for_each(|(o, v)| *o += scale[r] * v);
         }
     }
     let inv_var = (1.0 / (sigma * sigma)) as f32;
@@ -402,15 +413,16 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
     let go = out.ghost();
     tape.add_backward_op(move |grads| {
         let g_ll = grads.get_or_alloc_mut(&go)?.to_vec();
+        let mut g_row = vec![0f32; row_out];
         for (xv, av, bv, gx, ga, gb, edges, scale) in &saved {
             let mut g_x = vec![0f32; m * row_in];
             let (mut g_a, mut g_b) = (vec![0f32; m], vec![0f32; m]);
             for r in (0..m).filter(|&r| scale[r] != 0.0) {
                 // d ll / d canvas = resid, times the row's upstream gradient and scale.
-                let g_row: Vec<f32> = resid[r * row_out..(r + 1) * row_out]
-                    .iter()
-                    .map(|v| v * g_ll[r] * scale[r])
-                    .collect();
+                g_row
+                    .iter_mut()
+                    .zip(&resid[r * row_out..(r + 1) * row_out])
+                    .for_each(|(g, v)| *g = v * g_ll[r] * scale[r]);
                 let x_row = &xv[r * row_in..(r + 1) * row_in];
                 let (da, db) = insert_backward(
                     x_row,
