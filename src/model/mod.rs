@@ -15,6 +15,7 @@
 //!
 //! All N_max iterations run batched over all rows; masks, not loops, pick N.
 
+pub mod fused;
 pub mod layers;
 pub mod params;
 pub mod preprocess;
@@ -27,7 +28,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::ModelConfig;
 use crate::objective::{gaussian_log_lik, kl_normal};
-use layers::{affine, elu, C2, T2};
+use fused::{mlp, rnn_step, Dense, RnnWeights};
+use layers::{affine, C2, T2};
 pub use params::{AdamW, ParamStore};
 use st::{Dims, Edges};
 
@@ -247,7 +249,11 @@ impl Skid {
         let p_t = taped(dev.tensor_from_vec(p.to_vec(), (batch, self.steps)));
         let xp = affine(p_t, &w[l.rnn_x.w], &w[l.rnn_x.b]);
         let rows: Vec<usize> = (0..m).map(|r| r / k).collect();
-        let xp = xp.gather(dev.tensor_from_vec(rows.clone(), (m,)));
+        let rnn_w = RnnWeights {
+            w_h: &w[l.rnn_h],
+            w_zd: &w[l.rnn_zd],
+            w_c: &w[l.rnn_c],
+        };
 
         let mut carry = Carry {
             h: taped(zeros(self.cfg.hidden)),
@@ -280,17 +286,15 @@ impl Skid {
             let mask_t = dev.tensor_from_vec(mask.clone(), (m,));
 
             // 1. inference RNN and output layer.
-            let pre = xp.retaped::<layers::Tape>()
-                + carry.h.matmul(w[l.rnn_h].clone())
-                + carry.zd.matmul(w[l.rnn_zd].clone())
-                + carry.c.retaped::<layers::Tape>().matmul(w[l.rnn_c].clone());
-            let h = pre.tanh();
-            let o1 = elu(affine(
-                h.retaped::<layers::Tape>(),
-                &w[l.out1.w],
-                &w[l.out1.b],
-            ));
-            let o = affine(o1, &w[l.out2.w], &w[l.out2.b]);
+            let h = rnn_step(
+                &xp,
+                &rows,
+                carry.h,
+                carry.zd,
+                carry.c.retaped::<layers::Tape>(),
+                &rnn_w,
+            );
+            let o = mlp(h.retaped::<layers::Tape>(), None, &self.out_layers(w), true);
             let mu = o
                 .retaped::<layers::Tape>()
                 .slice((0..m, 0..1))
@@ -322,16 +326,12 @@ impl Skid {
             let tau_bar_t = dev.tensor_from_vec(tau_bar, (m, dims.sub * dims.dim));
 
             // 4. skill library: encoder, conditioning, Gumbel-softmax, decoder.
-            let e1 = elu(affine(
+            let logits = mlp(
                 taped(tau_bar_t.clone()),
-                &w[l.enc[0].w],
-                &w[l.enc[0].b],
-            ));
-            let e2 = elu(affine(e1, &w[l.enc[1].w], &w[l.enc[1].b]));
-            let mut logits = affine(e2, &w[l.enc[2].w], &w[l.enc[2].b]);
-            if let Some(zs_prev) = carry.zs.take() {
-                logits = logits + zs_prev.matmul(w[l.cond].clone());
-            }
+                carry.zs.take(),
+                &self.encoder(w),
+                false,
+            );
             let q = logits.retaped::<layers::Tape>().softmax::<Axis<1>>();
             let mask_s = mask_t
                 .clone()
@@ -339,17 +339,7 @@ impl Skid {
             q_sum = q_sum + (q * mask_s).sum::<(usize,), Axis<0>>();
             let (zs, skills) = self.sample_skill(logits, &mut sampling, &dev);
 
-            let d1 = elu(affine(
-                zs.retaped::<layers::Tape>(),
-                &w[l.dec[0].w],
-                &w[l.dec[0].b],
-            ));
-            let d2 = elu(affine(d1, &w[l.dec[1].w], &w[l.dec[1].b])
-                + zs.retaped::<layers::Tape>()
-                    .matmul(w[l.dec[1].skip.unwrap()].clone()));
-            let x_hat = affine(d2, &w[l.dec[2].w], &w[l.dec[2].b])
-                + zs.retaped::<layers::Tape>()
-                    .matmul(w[l.dec[2].skip.unwrap()].clone());
+            let x_hat = self.decode(w, &zs);
             rec_vae = rec_vae
                 + gaussian_log_lik(
                     x_hat.retaped::<layers::Tape>(),
@@ -468,25 +458,51 @@ impl Skid {
         }
     }
 
+    /// The RNN output layer: linear size with ELU, then (mu, log sigma).
+    fn out_layers<'a>(&self, w: &'a [C2]) -> [Dense<'a>; 2] {
+        let l = &self.layout;
+        [Dense::new(w, l.out1, true), Dense::new(w, l.out2, false)]
+    }
+
+    /// Encoder L·D → 30 → 15 → S logits; the conditioning layer on `z_s^{n-1}` is the last
+    /// layer's skip weight (used only once there is a previous skill).
+    fn encoder<'a>(&self, w: &'a [C2]) -> [Dense<'a>; 3] {
+        let l = &self.layout;
+        let mut last = Dense::new(w, l.enc[2], false);
+        last.skip = Some(&w[l.cond]);
+        [
+            Dense::new(w, l.enc[0], true),
+            Dense::new(w, l.enc[1], true),
+            last,
+        ]
+    }
+
+    /// Decoder S → 15 → 30 → L·D with `z_s` as the skip input of the last two layers.
+    fn decode(&self, w: &[C2], zs: &T2) -> T2 {
+        let l = &self.layout;
+        let layers = [
+            Dense::new(w, l.dec[0], true),
+            Dense::new(w, l.dec[1], true),
+            Dense::new(w, l.dec[2], false),
+        ];
+        mlp(
+            zs.retaped::<layers::Tape>(),
+            Some(zs.retaped::<layers::Tape>()),
+            &layers,
+            true,
+        )
+    }
+
     /// Decodes each skill's one-hot into its L × D sub-trajectory (standardised units).
     pub fn library(&self, w: &[C2]) -> Vec<Vec<f32>> {
         let dev = w[0].device().clone();
-        let (l, s) = (&self.layout, self.cfg.skills);
+        let s = self.cfg.skills;
         let mut eye = vec![0f32; s * s];
         (0..s).for_each(|i| eye[i * s + i] = 1.0);
         let zs = dev
             .tensor_from_vec(eye, (s, s))
             .put_tape(layers::Tape::default());
-        let d1 = elu(affine(
-            zs.retaped::<layers::Tape>(),
-            &w[l.dec[0].w],
-            &w[l.dec[0].b],
-        ));
-        let d2 = elu(affine(d1, &w[l.dec[1].w], &w[l.dec[1].b])
-            + zs.retaped::<layers::Tape>()
-                .matmul(w[l.dec[1].skip.unwrap()].clone()));
-        let x_hat = affine(d2, &w[l.dec[2].w], &w[l.dec[2].b])
-            + zs.matmul(w[l.dec[2].skip.unwrap()].clone());
+        let x_hat = self.decode(w, &zs);
         x_hat
             .as_vec()
             .chunks(self.cfg.sub_steps * self.dim)

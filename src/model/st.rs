@@ -174,7 +174,12 @@ fn span<F: Float>(pa: F, pb: F, edges: Edges, steps: usize) -> std::ops::Range<u
         return 0..steps;
     }
     let half = F::from(0.5).unwrap();
-    let clamp = |x: F| x.max(F::zero()).min(F::from(steps).unwrap()).to_isize().unwrap() as usize;
+    let clamp = |x: F| {
+        x.max(F::zero())
+            .min(F::from(steps).unwrap())
+            .to_isize()
+            .unwrap() as usize
+    };
     let start = match edges.open_start {
         true => 0,
         false => clamp(pa - half).saturating_sub(1),

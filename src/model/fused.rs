@@ -1,0 +1,524 @@
+//! Fused dense layers with hand-written backward passes (docs/performance.md, change 4).
+//!
+//! The networks of Fig. 2b are small (inner sizes 1 to 64) but run on
+//! M = B·K = 1280 rows, so with one dfdx op per matmul, bias, skip sum and
+//! activation the step was dominated by per-op allocation and elementwise
+//! passes, not arithmetic. Each network here is one tape entry: the forward
+//! pass calls gemm on contiguous buffers and adds bias, skip and activation in
+//! place; the backward pass walks the layers in reverse. Values follow the
+//! unfused dfdx graph operation by operation (same matmuls, same addition
+//! order), so only the summation order of the gradients' reductions differs.
+
+use dfdx::prelude::*;
+use dfdx::tensor::Tape as _;
+
+use super::layers::{Tape, C2, T2};
+
+/// A row-major operand of [`gemm`], possibly read transposed.
+#[derive(Clone, Copy)]
+struct View<'a> {
+    p: &'a [f32],
+    /// Stride between rows and between columns of the operand as read.
+    rs: isize,
+    cs: isize,
+}
+
+/// `data` as the row-major matrix it is, `cols` columns.
+fn plain(data: &[f32], cols: usize) -> View<'_> {
+    View {
+        p: data,
+        rs: cols as isize,
+        cs: 1,
+    }
+}
+
+/// The transpose of the row-major matrix `data` of `cols` columns.
+fn trans(data: &[f32], cols: usize) -> View<'_> {
+    View {
+        p: data,
+        rs: 1,
+        cs: cols as isize,
+    }
+}
+
+/// `dst (m × n) = a (m × k) · b (k × n)`, or `dst +=` when `acc`; single-threaded,
+/// so results do not depend on the thread count.
+fn gemm(dst: &mut [f32], acc: bool, a: View, b: View, (m, k, n): (usize, usize, usize)) {
+    assert!(dst.len() == m * n, "gemm: destination size");
+    assert!(
+        a.p.len() >= m * k && b.p.len() >= k * n,
+        "gemm: operand size"
+    );
+    if m == 0 || n == 0 {
+        return;
+    }
+    // SAFETY: the asserts bound every index the strides reach: operands are dense
+    // m × k and k × n matrices (or their transposes) and dst is a dense m × n one.
+    unsafe {
+        gemm::gemm(
+            m,
+            n,
+            k,
+            dst.as_mut_ptr(),
+            1,
+            n as isize,
+            acc,
+            a.p.as_ptr(),
+            a.cs,
+            a.rs,
+            b.p.as_ptr(),
+            b.cs,
+            b.rs,
+            if acc { 1.0 } else { 0.0 },
+            1.0,
+            false,
+            false,
+            false,
+            gemm::Parallelism::None,
+        )
+    }
+}
+
+/// One dense layer `y = act(x W + b [+ z W_skip])`.
+#[derive(Clone, Copy)]
+pub struct Dense<'a> {
+    pub w: &'a C2,
+    pub b: &'a C2,
+    /// Weight of the skip input `z` (decoder skip connections, the conditioning layer).
+    pub skip: Option<&'a C2>,
+    pub elu: bool,
+}
+
+impl<'a> Dense<'a> {
+    /// The layer `lin` of the parameter list `w`.
+    pub(super) fn new(w: &'a [C2], lin: super::Lin, elu: bool) -> Self {
+        Self {
+            w: &w[lin.w],
+            b: &w[lin.b],
+            skip: lin.skip.map(|i| &w[i]),
+            elu,
+        }
+    }
+
+    fn sizes(&self) -> (usize, usize) {
+        *self.w.shape()
+    }
+}
+
+/// ELU in place: `x` for x > 0, `exp(x) − 1` otherwise (same expression as [`super::layers::elu`]).
+fn elu_in_place(v: &mut [f32]) {
+    v.iter_mut()
+        .filter(|x| **x <= 0.0)
+        .for_each(|x| *x = x.exp_m1());
+}
+
+/// `g *= elu'(.)` given the ELU output `y`: 1 for y > 0, y + 1 otherwise.
+fn elu_backward(g: &mut [f32], y: &[f32]) {
+    g.iter_mut()
+        .zip(y)
+        .for_each(|(g, &y)| *g *= if y > 0.0 { 1.0 } else { y + 1.0 });
+}
+
+/// Adds the row vector `b` to every row of `dst`.
+fn add_rows(dst: &mut [f32], b: &[f32]) {
+    dst.chunks_exact_mut(b.len())
+        .for_each(|row| row.iter_mut().zip(b).for_each(|(d, &v)| *d += v));
+}
+
+/// Adds the column sums of `g` (rows of `b.len()`) to `b`.
+fn add_col_sums(b: &mut [f32], g: &[f32]) {
+    g.chunks_exact(b.len())
+        .for_each(|row| b.iter_mut().zip(row).for_each(|(d, &v)| *d += v));
+}
+
+/// Takes the gradient of `t` out of `grads` (zeros if none reached it); `t` is an
+/// intermediate whose gradient nothing reads after its own backward op.
+fn take_grad(grads: &mut Gradients<f32, Cpu>, t: &C2) -> Result<Vec<f32>, dfdx::tensor::CpuError> {
+    Ok(std::mem::take(&mut **grads.get_or_alloc_mut(t)?))
+}
+
+/// Adds `src` to the gradient of `t`.
+fn add_grad(
+    grads: &mut Gradients<f32, Cpu>,
+    t: &C2,
+    src: &[f32],
+) -> Result<(), dfdx::tensor::CpuError> {
+    let g = grads.get_or_alloc_mut(t)?;
+    g.iter_mut().zip(src).for_each(|(d, s)| *d += s);
+    Ok(())
+}
+
+/// A chain of dense layers as one op. `x` (M, in) is the input, `z` (M, S) the
+/// skip input of the layers that have a skip weight; with `x_grad` false the
+/// input is data (the detached library input) and gets no gradient.
+pub fn mlp(x: T2, z: Option<T2>, layers: &[Dense], x_grad: bool) -> T2 {
+    let m = x.shape().0;
+    let (x, mut tape) = x.split_tape();
+    let z = z.map(|z| {
+        let (z, tz) = z.split_tape();
+        tape = std::mem::take(&mut tape).merge(tz);
+        z
+    });
+    let zv = z.as_ref().map(|z| (z.as_vec(), z.shape().1));
+    // acts[l] is the input of layer l; acts[L] the output.
+    let mut acts = vec![x.as_vec()];
+    for layer in layers {
+        let (k, n) = layer.sizes();
+        let mut y = vec![0f32; m * n];
+        gemm(
+            &mut y,
+            false,
+            plain(&acts[acts.len() - 1], k),
+            plain(&layer.w.as_vec(), n),
+            (m, k, n),
+        );
+        add_rows(&mut y, &layer.b.as_vec());
+        if let (Some(ws), Some((zv, s))) = (layer.skip, &zv) {
+            gemm(
+                &mut y,
+                true,
+                plain(zv, *s),
+                plain(&ws.as_vec(), n),
+                (m, *s, n),
+            );
+        }
+        if layer.elu {
+            elu_in_place(&mut y);
+        }
+        acts.push(y);
+    }
+    let out_cols = layers.last().map_or(x.shape().1, |l| l.sizes().1);
+    let out = x
+        .device()
+        .tensor_from_vec(acts[acts.len() - 1].clone(), (m, out_cols));
+    let saved = Saved::new(layers, &x, z.as_ref(), &out);
+    tape.add_backward_op(move |grads| saved.backward(grads, acts, zv, x_grad));
+    out.put_tape(tape)
+}
+
+/// A tape-free handle whose id keys a gradient (dfdx keeps its ghost type private;
+/// a clone shares the data, so it costs no copy).
+type Ghost = C2;
+
+/// What the backward pass of [`mlp`] needs besides the activations.
+struct Saved {
+    /// Per layer: weight values and ghosts of W, b and W_skip.
+    layers: Vec<SavedLayer>,
+    x: Ghost,
+    z: Option<Ghost>,
+    out: Ghost,
+    m: usize,
+}
+
+struct SavedLayer {
+    w: Vec<f32>,
+    skip: Option<(Vec<f32>, Ghost)>,
+    gw: Ghost,
+    gb: Ghost,
+    sizes: (usize, usize),
+    elu: bool,
+}
+
+impl Saved {
+    fn new(layers: &[Dense], x: &C2, z: Option<&C2>, out: &C2) -> Self {
+        let layers = layers
+            .iter()
+            .map(|l| SavedLayer {
+                w: l.w.as_vec(),
+                skip: l
+                    .skip
+                    .filter(|_| z.is_some())
+                    .map(|s| (s.as_vec(), s.clone())),
+                gw: l.w.clone(),
+                gb: l.b.clone(),
+                sizes: l.sizes(),
+                elu: l.elu,
+            })
+            .collect();
+        Self {
+            layers,
+            x: x.clone(),
+            z: z.cloned(),
+            out: out.clone(),
+            m: out.shape().0,
+        }
+    }
+
+    /// Reverse pass: per layer, through the activation, into W, b, W_skip, z and the layer input.
+    fn backward(
+        self,
+        grads: &mut Gradients<f32, Cpu>,
+        acts: Vec<Vec<f32>>,
+        zv: Option<(Vec<f32>, usize)>,
+        x_grad: bool,
+    ) -> Result<(), dfdx::tensor::CpuError> {
+        let m = self.m;
+        let mut g = take_grad(grads, &self.out)?;
+        let mut gz = zv.as_ref().map(|(_, s)| vec![0f32; m * s]);
+        for (l, layer) in self.layers.iter().enumerate().rev() {
+            let (k, n) = layer.sizes;
+            if layer.elu {
+                elu_backward(&mut g, &acts[l + 1]);
+            }
+            let gw = grads.get_or_alloc_mut(&layer.gw)?;
+            gemm(gw, true, trans(&acts[l], k), plain(&g, n), (k, m, n));
+            add_col_sums(grads.get_or_alloc_mut(&layer.gb)?, &g);
+            if let (Some((ws, gs)), Some((zv, s)), Some(gz)) = (&layer.skip, &zv, &mut gz) {
+                gemm(
+                    grads.get_or_alloc_mut(gs)?,
+                    true,
+                    trans(zv, *s),
+                    plain(&g, n),
+                    (*s, m, n),
+                );
+                gemm(gz, true, plain(&g, n), trans(ws, n), (m, n, *s));
+            }
+            if l > 0 || x_grad {
+                let mut gx = vec![0f32; m * k];
+                gemm(&mut gx, false, plain(&g, n), trans(&layer.w, n), (m, n, k));
+                g = gx;
+            }
+        }
+        if x_grad {
+            add_grad(grads, &self.x, &g)?;
+        }
+        if let (Some(z), Some(gz)) = (&self.z, &gz) {
+            add_grad(grads, z, gz)?;
+        }
+        Ok(())
+    }
+}
+
+/// The weights of the inference RNN's recurrence (Sec. II-A, Fig. 2b).
+pub struct RnnWeights<'a> {
+    pub w_h: &'a C2,
+    pub w_zd: &'a C2,
+    pub w_c: &'a C2,
+}
+
+/// One RNN step as one op: `h = tanh(xp[rows] + h_prev W_h + z_d w_zd + c w_c)`, summed in
+/// that order. `xp` (B, H) is the input projection of each trajectory, shared by
+/// its K rows through `rows` (M,).
+pub fn rnn_step(xp: &T2, rows: &[usize], h_prev: T2, zd: T2, c: T2, w: &RnnWeights) -> T2 {
+    let (m, hd) = *h_prev.shape();
+    let (xp, txp) = xp.retaped::<Tape>().split_tape();
+    let (h_prev, th) = h_prev.split_tape();
+    let (zd, tz) = zd.split_tape();
+    let (c, tc) = c.split_tape();
+    let mut tape = txp.merge(th).merge(tz).merge(tc);
+    let (xpv, hv, zv, cv) = (xp.as_vec(), h_prev.as_vec(), zd.as_vec(), c.as_vec());
+    let (wh, wz, wc) = (w.w_h.as_vec(), w.w_zd.as_vec(), w.w_c.as_vec());
+    let mut pre = vec![0f32; m * hd];
+    gemm(&mut pre, false, plain(&hv, hd), plain(&wh, hd), (m, hd, hd));
+    for (r, row) in pre.chunks_exact_mut(hd).enumerate() {
+        let x = &xpv[rows[r] * hd..(rows[r] + 1) * hd];
+        for j in 0..hd {
+            row[j] = ((x[j] + row[j]) + zv[r] * wz[j]) + cv[r] * wc[j];
+        }
+    }
+    pre.iter_mut().for_each(|v| *v = v.tanh());
+    let out = xp.device().tensor_from_vec(pre.clone(), (m, hd));
+    let ghosts = [
+        xp.clone(),
+        h_prev.clone(),
+        zd.clone(),
+        c.clone(),
+        out.clone(),
+    ];
+    let wg = [w.w_h.clone(), w.w_zd.clone(), w.w_c.clone()];
+    let rows = rows.to_vec();
+    tape.add_backward_op(move |grads| {
+        let [gxp, gh, gzd, gc, gout] = &ghosts;
+        let mut g = take_grad(grads, gout)?;
+        // tanh' = 1 − h², as dfdx computes it from the output.
+        g.iter_mut().zip(&pre).for_each(|(g, &h)| *g *= 1.0 - h * h);
+        let mut g_xp = vec![0f32; xpv.len()];
+        for (r, row) in g.chunks_exact(hd).enumerate() {
+            let dst = &mut g_xp[rows[r] * hd..(rows[r] + 1) * hd];
+            dst.iter_mut().zip(row).for_each(|(d, &v)| *d += v);
+        }
+        add_grad(grads, gxp, &g_xp)?;
+        gemm(
+            grads.get_or_alloc_mut(&wg[0])?,
+            true,
+            trans(&hv, hd),
+            plain(&g, hd),
+            (hd, m, hd),
+        );
+        gemm(
+            grads.get_or_alloc_mut(gh)?,
+            true,
+            plain(&g, hd),
+            trans(&wh, hd),
+            (m, hd, hd),
+        );
+        for (v, wv, gv, gw) in [(&zv, &wz, gzd, &wg[1]), (&cv, &wc, gc, &wg[2])] {
+            gemm(
+                grads.get_or_alloc_mut(gw)?,
+                true,
+                trans(v, 1),
+                plain(&g, hd),
+                (1, m, hd),
+            );
+            gemm(
+                grads.get_or_alloc_mut(gv)?,
+                true,
+                plain(&g, hd),
+                trans(wv, hd),
+                (m, hd, 1),
+            );
+        }
+        Ok(())
+    });
+    out.put_tape(tape)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::layers::{affine, elu};
+    use rand::{Rng, SeedableRng};
+
+    fn random(dev: &Cpu, shape: (usize, usize), seed: u64) -> C2 {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        let v = (0..shape.0 * shape.1)
+            .map(|_| rng.gen_range(-1.0f32..1.0))
+            .collect();
+        dev.tensor_from_vec(v, shape)
+    }
+
+    /// Values equal to the bit (same operations in the same order), gradients to
+    /// a tight relative tolerance (only the reductions' order differs).
+    fn assert_same(p: &[f32], q: &[f32], what: &str) {
+        assert_eq!(p.len(), q.len(), "{what}: length");
+        for (i, (u, v)) in p.iter().zip(q).enumerate() {
+            assert!(
+                (u - v).abs() <= 1e-5 * (1.0 + v.abs()),
+                "{what}[{i}]: fused {u} vs reference {v}"
+            );
+        }
+    }
+
+    /// A loss that weights every output differently, so each gradient entry is tested.
+    fn weighted(y: T2, seed: u64) -> Tensor<(), f32, Cpu, Tape> {
+        let wts = random(&y.device().clone(), *y.shape(), seed);
+        (y * wts).sum()
+    }
+
+    /// The fused output `y` against the reference graph `r`: the same values to the
+    /// bit, the same gradients into `inputs` up to the reductions' order.
+    fn compare(y: T2, r: T2, inputs: &[&C2]) {
+        assert_eq!(y.as_vec(), r.as_vec(), "forward values");
+        let (g, g_ref) = (weighted(y, 99).backward(), weighted(r, 99).backward());
+        for (i, t) in inputs.iter().enumerate() {
+            let what = format!("gradient of input {i}");
+            assert_same(&g.get(*t).as_vec(), &g_ref.get(*t).as_vec(), &what);
+        }
+    }
+
+    /// Random weights of the given shapes.
+    fn weights(dev: &Cpu, shapes: &[(usize, usize)], seed: u64) -> Vec<C2> {
+        let with_seed = |(i, &shape)| random(dev, shape, seed + i as u64);
+        shapes.iter().enumerate().map(with_seed).collect()
+    }
+
+    /// Layer `i` of a chain whose parameters sit in `w` as (W, b[, W_skip]) runs.
+    fn dense(w: &[C2], at: usize, skip: bool, elu: bool) -> Dense<'_> {
+        let skip = skip.then(|| &w[at + 2]);
+        Dense {
+            w: &w[at],
+            b: &w[at + 1],
+            skip,
+            elu,
+        }
+    }
+
+    #[test]
+    fn fused_decoder_matches_dfdx_layers() {
+        let dev = Cpu::default();
+        let (m, s, h1, h2, out) = (9, 4, 5, 7, 6);
+        let zs = random(&dev, (m, s), 1);
+        let shapes = [
+            (s, h1),
+            (1, h1),
+            (h1, h2),
+            (1, h2),
+            (s, h2),
+            (h2, out),
+            (1, out),
+            (s, out),
+        ];
+        let w = weights(&dev, &shapes, 10);
+        let layers = [
+            dense(&w, 0, false, true),
+            dense(&w, 2, true, true),
+            dense(&w, 5, true, false),
+        ];
+        let y = mlp(zs.retaped(), Some(zs.retaped()), &layers, true);
+        // The unfused graph the model used before.
+        let d1 = elu(affine(zs.retaped(), &w[0], &w[1]));
+        let d2 = elu(affine(d1, &w[2], &w[3]) + zs.retaped::<Tape>().matmul(w[4].clone()));
+        let r = affine(d2, &w[5], &w[6]) + zs.retaped::<Tape>().matmul(w[7].clone());
+        compare(y, r, &w.iter().chain([&zs]).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn fused_encoder_with_conditioning_matches_dfdx_layers() {
+        let dev = Cpu::default();
+        let (m, ld, s) = (7, 8, 3);
+        let x = random(&dev, (m, ld), 2);
+        let zs = random(&dev, (m, s), 3);
+        let w = weights(&dev, &[(ld, 5), (1, 5), (5, s), (1, s), (s, s)], 20);
+        let layers = [dense(&w, 0, false, true), dense(&w, 2, true, false)];
+        let y = mlp(x.retaped(), Some(zs.retaped()), &layers, false);
+        let reference = |cond: bool| {
+            let logits = affine(elu(affine(x.retaped(), &w[0], &w[1])), &w[2], &w[3]);
+            match cond {
+                true => logits + zs.retaped::<Tape>().matmul(w[4].clone()),
+                false => logits,
+            }
+        };
+        compare(
+            y,
+            reference(true),
+            &w.iter().chain([&zs]).collect::<Vec<_>>(),
+        );
+        // Without a previous skill (first iteration) the skip weight is left out.
+        let y0 = mlp(x.retaped(), None, &layers, false);
+        compare(y0, reference(false), &w[..4].iter().collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn fused_rnn_step_matches_dfdx_ops() {
+        let dev = Cpu::default();
+        let (b, k, hd) = (3, 2, 5);
+        let m = b * k;
+        let xp = random(&dev, (b, hd), 4);
+        let (h, zd, c) = (
+            random(&dev, (m, hd), 5),
+            random(&dev, (m, 1), 6),
+            random(&dev, (m, 1), 7),
+        );
+        let (wh, wz, wc) = (
+            random(&dev, (hd, hd), 8),
+            random(&dev, (1, hd), 9),
+            random(&dev, (1, hd), 10),
+        );
+        let rows: Vec<usize> = (0..m).map(|r| r / k).collect();
+        let w = RnnWeights {
+            w_h: &wh,
+            w_zd: &wz,
+            w_c: &wc,
+        };
+        let xp_t = xp.retaped::<Tape>();
+        let y = rnn_step(&xp_t, &rows, h.retaped(), zd.retaped(), c.retaped(), &w);
+        let xg = xp
+            .retaped::<Tape>()
+            .gather(dev.tensor_from_vec(rows.clone(), (m,)));
+        let pre = xg
+            + h.retaped::<Tape>().matmul(wh.clone())
+            + zd.retaped::<Tape>().matmul(wz.clone())
+            + c.retaped::<Tape>().matmul(wc.clone());
+        compare(y, pre.tanh(), &[&xp, &h, &zd, &c, &wh, &wz, &wc]);
+    }
+}
