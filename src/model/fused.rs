@@ -12,7 +12,7 @@
 use dfdx::prelude::*;
 use dfdx::tensor::Tape as _;
 
-use super::layers::{Tape, C2, T2};
+use super::layers::{values, Tape, C2, T2};
 
 /// A row-major operand of [`gemm`], possibly read transposed.
 #[derive(Clone, Copy)]
@@ -159,9 +159,9 @@ pub fn mlp(x: T2, z: Option<T2>, layers: &[Dense], x_grad: bool) -> T2 {
         tape = std::mem::take(&mut tape).merge(tz);
         z
     });
-    let zv = z.as_ref().map(|z| (z.as_vec(), z.shape().1));
+    let zv = z.as_ref().map(|z| (values(z), z.shape().1));
     // acts[l] is the input of layer l; acts[L] the output.
-    let mut acts = vec![x.as_vec()];
+    let mut acts = vec![values(&x)];
     for layer in layers {
         let (k, n) = layer.sizes();
         let mut y = vec![0f32; m * n];
@@ -169,16 +169,16 @@ pub fn mlp(x: T2, z: Option<T2>, layers: &[Dense], x_grad: bool) -> T2 {
             &mut y,
             false,
             plain(&acts[acts.len() - 1], k),
-            plain(&layer.w.as_vec(), n),
+            plain(&values(layer.w), n),
             (m, k, n),
         );
-        add_rows(&mut y, &layer.b.as_vec());
+        add_rows(&mut y, &values(layer.b));
         if let (Some(ws), Some((zv, s))) = (layer.skip, &zv) {
             gemm(
                 &mut y,
                 true,
                 plain(zv, *s),
-                plain(&ws.as_vec(), n),
+                plain(&values(ws), n),
                 (m, *s, n),
             );
         }
@@ -224,11 +224,11 @@ impl Saved {
         let layers = layers
             .iter()
             .map(|l| SavedLayer {
-                w: l.w.as_vec(),
+                w: values(l.w),
                 skip: l
                     .skip
                     .filter(|_| z.is_some())
-                    .map(|s| (s.as_vec(), s.clone())),
+                    .map(|s| (values(s), s.clone())),
                 gw: l.w.clone(),
                 gb: l.b.clone(),
                 sizes: l.sizes(),
@@ -306,8 +306,8 @@ pub fn rnn_step(xp: &T2, rows: &[usize], h_prev: T2, zd: T2, c: T2, w: &RnnWeigh
     let (zd, tz) = zd.split_tape();
     let (c, tc) = c.split_tape();
     let mut tape = txp.merge(th).merge(tz).merge(tc);
-    let (xpv, hv, zv, cv) = (xp.as_vec(), h_prev.as_vec(), zd.as_vec(), c.as_vec());
-    let (wh, wz, wc) = (w.w_h.as_vec(), w.w_zd.as_vec(), w.w_c.as_vec());
+    let (xpv, hv, zv, cv) = (values(&xp), values(&h_prev), values(&zd), values(&c));
+    let (wh, wz, wc) = (values(w.w_h), values(w.w_zd), values(w.w_c));
     let mut pre = vec![0f32; m * hd];
     gemm(&mut pre, false, plain(&hv, hd), plain(&wh, hd), (m, hd, hd));
     for (r, row) in pre.chunks_exact_mut(hd).enumerate() {

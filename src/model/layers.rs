@@ -9,6 +9,16 @@ pub type Tape = OwnedTape<f32, Cpu>;
 pub type T2 = Tensor<(usize, usize), f32, Cpu, Tape>;
 pub type C2 = Tensor<(usize, usize), f32, Cpu>;
 
+/// The values of a tensor built by an op (contiguous, not a broadcast or permuted
+/// view), in one memcpy: dfdx's `as_vec` walks an index iterator element by element,
+/// which showed up at 6 % of a step. A broadcast view has fewer stored values than
+/// its shape and makes `copy_into` panic rather than return wrong data.
+pub fn values<S: Shape, T>(t: &Tensor<S, f32, Cpu, T>) -> Vec<f32> {
+    let mut v = vec![0.0; t.shape().num_elements()];
+    t.copy_into(&mut v);
+    v
+}
+
 /// `x W + b` for x (M, in), W (in, out), b (1, out).
 pub fn affine(x: T2, w: &C2, b: &C2) -> T2 {
     let m = x.shape().0;

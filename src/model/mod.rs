@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::ModelConfig;
 use crate::objective::{gaussian_log_lik, kl_normal};
 use fused::{mlp, rnn_step, Dense, RnnWeights};
-use layers::{affine, C2, T2};
+use layers::{affine, values, C2, T2};
 pub use params::{AdamW, ParamStore};
 use st::{Dims, Edges};
 
@@ -319,7 +319,7 @@ impl Skid {
             let a = carry.c;
             let sum = a.retaped::<layers::Tape>() + zd.retaped::<layers::Tape>();
             let b = sum.minimum(dev.ones_like(&(m, 1)));
-            let (av, bv) = (a.as_vec(), b.as_vec());
+            let (av, bv) = (values(&a), values(&b));
 
             // 3. extract, detached: the library sees tau_bar as data (docs/model.md).
             let tau_bar = self.extract(x, &rows, &av, &bv);
@@ -439,11 +439,11 @@ impl Skid {
                     .collect();
                 let y = ((logits + dev.tensor_from_vec(g, (m, s))) * (1.0 / *temperature))
                     .softmax::<Axis<1>>();
-                let skills = argmax_rows(&y.as_vec(), s);
+                let skills = argmax_rows(&values(&y), s);
                 (y, skills)
             }
             Sampling::Eval => {
-                let skills = argmax_rows(&logits.as_vec(), s);
+                let skills = argmax_rows(&values(&logits), s);
                 let mut onehot = vec![0f32; m * s];
                 skills
                     .iter()

@@ -20,6 +20,8 @@
 use dfdx::prelude::*;
 use num_traits::Float;
 
+use super::layers::values;
+
 /// Smallest window width in steps; keeps `u = (t - A) / (B - A)` finite.
 const MIN_WIDTH: f64 = 1e-3;
 
@@ -375,9 +377,9 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
         let (b, tb) = seg.b.split_tape();
         tape = tape.merge(tx).merge(ta).merge(tb);
         saved.push((
-            x.as_vec(),
-            a.as_vec(),
-            b.as_vec(),
+            values(&x),
+            values(&a),
+            values(&b),
             x.ghost(),
             a.ghost(),
             b.ghost(),
