@@ -40,7 +40,7 @@ pub struct Dims {
 /// right one, for a position clamped to `[0, n - 1]`. `inside` is false where
 /// the clamp is active (zero derivative with respect to the position).
 fn lerp_at<F: Float>(pos: F, n: usize) -> (usize, F, bool) {
-    let hi = F::from(n - 1).unwrap();
+    let hi = small::<F>(n - 1);
     if pos <= F::zero() {
         return (0, F::zero(), false);
     }
@@ -50,16 +50,22 @@ fn lerp_at<F: Float>(pos: F, n: usize) -> (usize, F, bool) {
     // pos > 0 here, so truncation is floor (and avoids a libm call); the signed
     // conversion is one instruction where the unsigned one is a branchy sequence.
     let j = (pos.to_isize().unwrap() as usize).min(n - 2);
-    (j, pos - F::from(j).unwrap(), true)
+    (j, pos - small::<F>(j), true)
+}
+
+/// A step count or index as a float, exact as the usize conversion is (the sizes here are
+/// far below 2^24), but through i32: one instruction where usize needs a branchy sequence.
+fn small<F: Float>(n: usize) -> F {
+    F::from(n as i32).unwrap()
 }
 
 /// Extract: `out[j, d] = tau(A + j (B - A) / (L - 1))`, positions in steps.
 pub fn extract_forward<F: Float>(tau: &[F], a: F, b: F, dims: Dims, out: &mut [F]) {
     let Dims { steps, sub, dim } = dims;
     let (pa, pb) = to_steps(a, b, steps);
-    let l1 = F::from(sub - 1).unwrap();
+    let l1 = small::<F>(sub - 1);
     for j in 0..sub {
-        let s = pa + (pb - pa) * F::from(j).unwrap() / l1;
+        let s = pa + (pb - pa) * small::<F>(j) / l1;
         let (i, f, _) = lerp_at(s, steps);
         for d in 0..dim {
             out[j * dim + d] = tau[i * dim + d] * (F::one() - f) + tau[(i + 1) * dim + d] * f;
@@ -100,7 +106,7 @@ pub fn extract_backward<F: Float>(
 }
 
 fn to_steps<F: Float>(a: F, b: F, steps: usize) -> (F, F) {
-    let scale = F::from(steps - 1).unwrap();
+    let scale = small::<F>(steps - 1);
     (a * scale, b * scale)
 }
 
@@ -123,53 +129,82 @@ struct Win<F> {
     du_db: F,
 }
 
-fn window<F: Float>(t: usize, pa: F, pb: F, edges: Edges, sub: usize) -> Win<F> {
-    let (one, zero, half) = (F::one(), F::zero(), F::from(0.5).unwrap());
-    let tf = F::from(t).unwrap();
-    let ramp = |x: F| -> (F, F) {
-        if x <= zero {
-            (zero, zero)
-        } else if x >= one {
+/// The per-call constants of [`window`], computed once instead of at every step.
+struct Frame<F> {
+    pa: F,
+    pb: F,
+    edges: Edges,
+    width: F,
+    /// width², the denominator of du/dA and du/dB.
+    width2: F,
+    /// L − 1.
+    l1: F,
+    /// The width was raised to [`MIN_WIDTH`].
+    floored: bool,
+}
+
+impl<F: Float> Frame<F> {
+    fn new(pa: F, pb: F, edges: Edges, sub: usize) -> Self {
+        let min = F::from(MIN_WIDTH).unwrap();
+        let width = (pb - pa).max(min);
+        Self {
+            pa,
+            pb,
+            edges,
+            width,
+            width2: width * width,
+            l1: small(sub - 1),
+            floored: pb - pa < min,
+        }
+    }
+
+    /// The window at step `t`.
+    fn at(&self, t: usize) -> Win<F> {
+        let (one, zero, half) = (F::one(), F::zero(), F::from(0.5).unwrap());
+        let Self { pa, pb, l1, .. } = *self;
+        let tf = small::<F>(t);
+        let ramp = |x: F| -> (F, F) {
+            if x <= zero {
+                (zero, zero)
+            } else if x >= one {
+                (one, zero)
+            } else {
+                (x, one)
+            }
+        };
+        let (lo, dlo) = if self.edges.open_start {
             (one, zero)
         } else {
-            (x, one)
+            ramp(tf - pa + half)
+        };
+        let (up, dup) = if self.edges.open_end {
+            (one, zero)
+        } else {
+            ramp(pb - tf + half)
+        };
+        let u = (tf - pa) / self.width * l1;
+        // du/dA = -(L-1)(B - t)/W^2, du/dB = -(L-1)(t - A)/W^2 (zero when the width is floored).
+        let (du_da, du_db) = if self.floored {
+            (-l1 / self.width, zero)
+        } else {
+            (
+                -(l1 * (pb - tf)) / self.width2,
+                -(l1 * (tf - pa)) / self.width2,
+            )
+        };
+        Win {
+            w: lo * up,
+            dw_da: -dlo * up,
+            dw_db: lo * dup,
+            u,
+            du_da,
+            du_db,
         }
-    };
-    let (lo, dlo) = if edges.open_start {
-        (one, zero)
-    } else {
-        ramp(tf - pa + half)
-    };
-    let (up, dup) = if edges.open_end {
-        (one, zero)
-    } else {
-        ramp(pb - tf + half)
-    };
-    let width = (pb - pa).max(F::from(MIN_WIDTH).unwrap());
-    let l1 = F::from(sub - 1).unwrap();
-    let u = (tf - pa) / width * l1;
-    // du/dA = -(L-1)(B - t)/W^2, du/dB = -(L-1)(t - A)/W^2 (zero when the width is floored).
-    let floored = pb - pa < F::from(MIN_WIDTH).unwrap();
-    let (du_da, du_db) = if floored {
-        (-l1 / width, zero)
-    } else {
-        (
-            -(l1 * (pb - tf)) / (width * width),
-            -(l1 * (tf - pa)) / (width * width),
-        )
-    };
-    Win {
-        w: lo * up,
-        dw_da: -dlo * up,
-        dw_db: lo * dup,
-        u,
-        du_da,
-        du_db,
     }
 }
 
 /// The steps whose window weight or its derivatives can be non-zero: a superset of
-/// `A − 1/2 < t < B + 1/2` (the ramps of [`window`]) with a step of slack either side,
+/// `A − 1/2 < t < B + 1/2` (the ramps of [`Frame::at`]) with a step of slack either side,
 /// so skipping the rest changes no value. Non-finite bounds give every step.
 fn span<F: Float>(pa: F, pb: F, edges: Edges, steps: usize) -> std::ops::Range<usize> {
     if !(pa.is_finite() && pb.is_finite()) {
@@ -219,8 +254,9 @@ fn insert_scaled<F: Float>(
 ) {
     let Dims { steps, sub, dim } = dims;
     let (pa, pb) = to_steps(a, b, steps);
+    let frame = Frame::new(pa, pb, edges, sub);
     for t in span(pa, pb, edges, steps) {
-        let win = window(t, pa, pb, edges, sub);
+        let win = frame.at(t);
         if win.w == F::zero() {
             continue;
         }
@@ -244,10 +280,11 @@ pub fn insert_backward<F: Float>(
 ) -> (F, F) {
     let Dims { steps, sub, dim } = dims;
     let (pa, pb) = to_steps(a, b, steps);
-    let scale = F::from(steps - 1).unwrap();
+    let scale = small::<F>(steps - 1);
     let (mut ga, mut gb) = (F::zero(), F::zero());
+    let frame = Frame::new(pa, pb, edges, sub);
     for t in span(pa, pb, edges, steps) {
-        let win = window(t, pa, pb, edges, sub);
+        let win = frame.at(t);
         if win.w == F::zero() && win.dw_da == F::zero() && win.dw_db == F::zero() {
             continue;
         }
