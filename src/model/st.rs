@@ -20,6 +20,8 @@
 use dfdx::prelude::*;
 use num_traits::Float;
 
+use super::layers::values;
+
 /// Smallest window width in steps; keeps `u = (t - A) / (B - A)` finite.
 const MIN_WIDTH: f64 = 1e-3;
 
@@ -38,23 +40,32 @@ pub struct Dims {
 /// right one, for a position clamped to `[0, n - 1]`. `inside` is false where
 /// the clamp is active (zero derivative with respect to the position).
 fn lerp_at<F: Float>(pos: F, n: usize) -> (usize, F, bool) {
-    let hi = F::from(n - 1).unwrap();
+    let hi = small::<F>(n - 1);
     if pos <= F::zero() {
         return (0, F::zero(), false);
     }
     if pos >= hi {
         return (n.saturating_sub(2), F::one(), false);
     }
-    let j = pos.floor().to_usize().unwrap().min(n - 2);
-    (j, pos - F::from(j).unwrap(), true)
+    // pos > 0 here, so truncation is floor (and avoids a libm call); the signed
+    // conversion is one instruction where the unsigned one is a branchy sequence.
+    let j = (pos.to_isize().unwrap() as usize).min(n - 2);
+    (j, pos - small::<F>(j), true)
+}
+
+/// A step count or index as a float, exact as the usize conversion is (the sizes here are
+/// far below 2^24), but through i32: one instruction where usize needs a branchy sequence.
+fn small<F: Float>(n: usize) -> F {
+    F::from(n as i32).unwrap()
 }
 
 /// Extract: `out[j, d] = tau(A + j (B - A) / (L - 1))`, positions in steps.
 pub fn extract_forward<F: Float>(tau: &[F], a: F, b: F, dims: Dims, out: &mut [F]) {
     let Dims { steps, sub, dim } = dims;
     let (pa, pb) = to_steps(a, b, steps);
+    let l1 = small::<F>(sub - 1);
     for j in 0..sub {
-        let s = pa + (pb - pa) * F::from(j).unwrap() / F::from(sub - 1).unwrap();
+        let s = pa + (pb - pa) * small::<F>(j) / l1;
         let (i, f, _) = lerp_at(s, steps);
         for d in 0..dim {
             out[j * dim + d] = tau[i * dim + d] * (F::one() - f) + tau[(i + 1) * dim + d] * f;
@@ -95,7 +106,7 @@ pub fn extract_backward<F: Float>(
 }
 
 fn to_steps<F: Float>(a: F, b: F, steps: usize) -> (F, F) {
-    let scale = F::from(steps - 1).unwrap();
+    let scale = small::<F>(steps - 1);
     (a * scale, b * scale)
 }
 
@@ -118,49 +129,103 @@ struct Win<F> {
     du_db: F,
 }
 
-fn window<F: Float>(t: usize, pa: F, pb: F, edges: Edges, sub: usize) -> Win<F> {
-    let (one, zero, half) = (F::one(), F::zero(), F::from(0.5).unwrap());
-    let tf = F::from(t).unwrap();
-    let ramp = |x: F| -> (F, F) {
-        if x <= zero {
-            (zero, zero)
-        } else if x >= one {
+/// The per-call constants of [`window`], computed once instead of at every step.
+struct Frame<F> {
+    pa: F,
+    pb: F,
+    edges: Edges,
+    width: F,
+    /// width², the denominator of du/dA and du/dB.
+    width2: F,
+    /// L − 1.
+    l1: F,
+    /// The width was raised to [`MIN_WIDTH`].
+    floored: bool,
+}
+
+impl<F: Float> Frame<F> {
+    fn new(pa: F, pb: F, edges: Edges, sub: usize) -> Self {
+        let min = F::from(MIN_WIDTH).unwrap();
+        let width = (pb - pa).max(min);
+        Self {
+            pa,
+            pb,
+            edges,
+            width,
+            width2: width * width,
+            l1: small(sub - 1),
+            floored: pb - pa < min,
+        }
+    }
+
+    /// The window at step `t`.
+    fn at(&self, t: usize) -> Win<F> {
+        let (one, zero, half) = (F::one(), F::zero(), F::from(0.5).unwrap());
+        let Self { pa, pb, l1, .. } = *self;
+        let tf = small::<F>(t);
+        let ramp = |x: F| -> (F, F) {
+            if x <= zero {
+                (zero, zero)
+            } else if x >= one {
+                (one, zero)
+            } else {
+                (x, one)
+            }
+        };
+        let (lo, dlo) = if self.edges.open_start {
             (one, zero)
         } else {
-            (x, one)
+            ramp(tf - pa + half)
+        };
+        let (up, dup) = if self.edges.open_end {
+            (one, zero)
+        } else {
+            ramp(pb - tf + half)
+        };
+        let u = (tf - pa) / self.width * l1;
+        // du/dA = -(L-1)(B - t)/W^2, du/dB = -(L-1)(t - A)/W^2 (zero when the width is floored).
+        let (du_da, du_db) = if self.floored {
+            (-l1 / self.width, zero)
+        } else {
+            (
+                -(l1 * (pb - tf)) / self.width2,
+                -(l1 * (tf - pa)) / self.width2,
+            )
+        };
+        Win {
+            w: lo * up,
+            dw_da: -dlo * up,
+            dw_db: lo * dup,
+            u,
+            du_da,
+            du_db,
         }
-    };
-    let (lo, dlo) = if edges.open_start {
-        (one, zero)
-    } else {
-        ramp(tf - pa + half)
-    };
-    let (up, dup) = if edges.open_end {
-        (one, zero)
-    } else {
-        ramp(pb - tf + half)
-    };
-    let width = (pb - pa).max(F::from(MIN_WIDTH).unwrap());
-    let l1 = F::from(sub - 1).unwrap();
-    let u = (tf - pa) / width * l1;
-    // du/dA = -(L-1)(B - t)/W^2, du/dB = -(L-1)(t - A)/W^2 (zero when the width is floored).
-    let floored = pb - pa < F::from(MIN_WIDTH).unwrap();
-    let (du_da, du_db) = if floored {
-        (-l1 / width, zero)
-    } else {
-        (
-            -(l1 * (pb - tf)) / (width * width),
-            -(l1 * (tf - pa)) / (width * width),
-        )
-    };
-    Win {
-        w: lo * up,
-        dw_da: -dlo * up,
-        dw_db: lo * dup,
-        u,
-        du_da,
-        du_db,
     }
+}
+
+/// The steps whose window weight or its derivatives can be non-zero: a superset of
+/// `A − 1/2 < t < B + 1/2` (the ramps of [`Frame::at`]) with a step of slack either side,
+/// so skipping the rest changes no value. Non-finite bounds give every step.
+fn span<F: Float>(pa: F, pb: F, edges: Edges, steps: usize) -> std::ops::Range<usize> {
+    if !(pa.is_finite() && pb.is_finite()) {
+        return 0..steps;
+    }
+    let half = F::from(0.5).unwrap();
+    let clamp = |x: F| {
+        x.max(F::zero())
+            .min(F::from(steps).unwrap())
+            .to_isize()
+            .unwrap() as usize
+    };
+    let start = match edges.open_start {
+        true => 0,
+        false => clamp(pa - half).saturating_sub(1),
+    };
+    let end = match edges.open_end {
+        true => steps,
+        false => (clamp(pb + half) + 2).min(steps),
+    };
+    start..end.max(start)
 }
 
 /// Insert: `out[t, d] += w(t) * x_hat(u(t))` for the window `[a, b)`; returns nothing,
@@ -173,17 +238,32 @@ pub fn insert_forward<F: Float>(
     dims: Dims,
     canvas: &mut [F],
 ) {
+    insert_scaled(x_hat, a, b, edges, dims, F::one(), canvas);
+}
+
+/// [`insert_forward`] with each contribution multiplied by `scale` (the t_eps mask)
+/// before it is added: `out[t, d] += scale * (w(t) * x_hat(u(t)))`.
+fn insert_scaled<F: Float>(
+    x_hat: &[F],
+    a: F,
+    b: F,
+    edges: Edges,
+    dims: Dims,
+    scale: F,
+    canvas: &mut [F],
+) {
     let Dims { steps, sub, dim } = dims;
     let (pa, pb) = to_steps(a, b, steps);
-    for t in 0..steps {
-        let win = window(t, pa, pb, edges, sub);
+    let frame = Frame::new(pa, pb, edges, sub);
+    for t in span(pa, pb, edges, steps) {
+        let win = frame.at(t);
         if win.w == F::zero() {
             continue;
         }
         let (j, f, _) = lerp_at(win.u, sub);
         for d in 0..dim {
             let v = x_hat[j * dim + d] * (F::one() - f) + x_hat[(j + 1) * dim + d] * f;
-            canvas[t * dim + d] = canvas[t * dim + d] + win.w * v;
+            canvas[t * dim + d] = canvas[t * dim + d] + scale * (win.w * v);
         }
     }
 }
@@ -200,10 +280,11 @@ pub fn insert_backward<F: Float>(
 ) -> (F, F) {
     let Dims { steps, sub, dim } = dims;
     let (pa, pb) = to_steps(a, b, steps);
-    let scale = F::from(steps - 1).unwrap();
+    let scale = small::<F>(steps - 1);
     let (mut ga, mut gb) = (F::zero(), F::zero());
-    for t in 0..steps {
-        let win = window(t, pa, pb, edges, sub);
+    let frame = Frame::new(pa, pb, edges, sub);
+    for t in span(pa, pb, edges, steps) {
+        let win = frame.at(t);
         if win.w == F::zero() && win.dw_da == F::zero() && win.dw_db == F::zero() {
             continue;
         }
@@ -333,9 +414,9 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
         let (b, tb) = seg.b.split_tape();
         tape = tape.merge(tx).merge(ta).merge(tb);
         saved.push((
-            x.as_vec(),
-            a.as_vec(),
-            b.as_vec(),
+            values(&x),
+            values(&a),
+            values(&b),
             x.ghost(),
             a.ghost(),
             b.ghost(),
@@ -346,19 +427,15 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
     let mut canvas = vec![0f32; m * row_out];
     for (xv, av, bv, _, _, _, edges, scale) in &saved {
         for r in (0..m).filter(|&r| scale[r] != 0.0) {
-            let mut c = vec![0f32; row_out];
-            insert_forward(
+            insert_scaled(
                 &xv[r * row_in..(r + 1) * row_in],
                 av[r],
                 bv[r],
                 edges[r],
                 dims,
-                &mut c,
+                scale[r],
+                &mut canvas[r * row_out..(r + 1) * row_out],
             );
-            canvas[r * row_out..(r + 1) * row_out]
-                .iter_mut()
-                .zip(c)
-                .for_each(|(o, v)| *o += scale[r] * v);
         }
     }
     let inv_var = (1.0 / (sigma * sigma)) as f32;
@@ -380,15 +457,16 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
     let go = out.ghost();
     tape.add_backward_op(move |grads| {
         let g_ll = grads.get_or_alloc_mut(&go)?.to_vec();
+        let mut g_row = vec![0f32; row_out];
         for (xv, av, bv, gx, ga, gb, edges, scale) in &saved {
             let mut g_x = vec![0f32; m * row_in];
             let (mut g_a, mut g_b) = (vec![0f32; m], vec![0f32; m]);
             for r in (0..m).filter(|&r| scale[r] != 0.0) {
                 // d ll / d canvas = resid, times the row's upstream gradient and scale.
-                let g_row: Vec<f32> = resid[r * row_out..(r + 1) * row_out]
-                    .iter()
-                    .map(|v| v * g_ll[r] * scale[r])
-                    .collect();
+                g_row
+                    .iter_mut()
+                    .zip(&resid[r * row_out..(r + 1) * row_out])
+                    .for_each(|(g, v)| *g = v * g_ll[r] * scale[r]);
                 let x_row = &xv[r * row_in..(r + 1) * row_in];
                 let (da, db) = insert_backward(
                     x_row,
