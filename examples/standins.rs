@@ -6,8 +6,8 @@
 use plotters::prelude::*;
 use skid::data::hri::HriConfig;
 use skid::data::recordings::write_csv;
-use skid::data::teaching::{example_recordings, TeachingConfig};
 use skid::data::resample::Recording;
+use skid::data::teaching::{example_recordings, TeachingConfig};
 
 const PNG: &str = "figures/standins.png";
 const CSV: &str = "experiments/data/teaching-2d-standin-example.csv";
@@ -22,8 +22,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
         let (left, right) = root.split_horizontally(750);
-        panel(&left, "2-D HRI stand-in (simulated): 6 raw cuts", &runs, &hri.goals)?;
-        panel(&right, "2-D teaching stand-in (simulated): 6 raw demonstrations", &teach, &TeachingConfig::paper().goals)?;
+        panel(
+            &left,
+            "2-D HRI stand-in (simulated): 6 raw cuts",
+            &runs,
+            &hri.goals,
+        )?;
+        panel(
+            &right,
+            "2-D teaching stand-in (simulated): 6 raw demonstrations",
+            &teach,
+            &TeachingConfig::paper().goals,
+        )?;
         root.present()?;
     }
     let mut png_bytes = Vec::new();
@@ -40,7 +50,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-fn panel<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, title: &str, recs: &[Recording], goals: &[Vec<f64>]) -> Result<(), Box<dyn std::error::Error>>
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    recs: &[Recording],
+    goals: &[Vec<f64>],
+) -> Result<(), Box<dyn std::error::Error>>
 where
     DB::ErrorType: 'static,
 {
@@ -59,8 +74,16 @@ where
         chart.draw_series(std::iter::once(Circle::new(start, 5, color.filled())))?;
     }
     for (k, g) in goals.iter().enumerate() {
-        chart.draw_series(std::iter::once(Cross::new((g[0], g[1]), 9, BLACK.stroke_width(3))))?;
-        chart.draw_series(std::iter::once(Text::new(format!("goal {k}"), (g[0] + 0.06, g[1] + 0.08), ("sans-serif", 16))))?;
+        chart.draw_series(std::iter::once(Cross::new(
+            (g[0], g[1]),
+            9,
+            BLACK.stroke_width(3),
+        )))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!("goal {k}"),
+            (g[0] + 0.06, g[1] + 0.08),
+            ("sans-serif", 16),
+        )))?;
     }
     Ok(())
 }

@@ -5,7 +5,10 @@
 use std::collections::BTreeSet;
 
 use skid::config::RunConfig;
-use skid::data::{generate, skill_id, DataConfig, DataSource, Dataset, GroundTruth, HriConfig, TeachingConfig, Trajectory};
+use skid::data::{
+    generate, skill_id, DataConfig, DataSource, Dataset, GroundTruth, HriConfig, TeachingConfig,
+    Trajectory,
+};
 
 /// The preset at a size a test generates in well under a second.
 fn small(name: &str) -> DataConfig {
@@ -20,20 +23,33 @@ fn small(name: &str) -> DataConfig {
 }
 
 fn truths(split: &[Trajectory]) -> impl Iterator<Item = &GroundTruth> {
-    split.iter().map(|t| t.truth.as_ref().expect("stand-ins carry ground truth"))
+    split
+        .iter()
+        .map(|t| t.truth.as_ref().expect("stand-ins carry ground truth"))
 }
 
 fn distinct_skills(data: &Dataset) -> BTreeSet<usize> {
-    truths(&data.train).flat_map(|g| g.skills.iter().copied()).collect()
+    truths(&data.train)
+        .flat_map(|g| g.skills.iter().copied())
+        .collect()
 }
 
 #[test]
 fn the_four_data_sets_have_6_12_5_and_12_distinct_skills() {
-    for (name, want) in [("synthetic-1d", 6), ("synthetic-3d", 12), ("hri-2d-standin", 5), ("teaching-2d-standin", 12)] {
+    for (name, want) in [
+        ("synthetic-1d", 6),
+        ("synthetic-3d", 12),
+        ("hri-2d-standin", 5),
+        ("teaching-2d-standin", 12),
+    ] {
         let data = generate(&small(name)).unwrap();
         let seen = distinct_skills(&data);
         assert_eq!(seen.len(), want, "{name}: {seen:?}");
-        assert_eq!(seen.iter().copied().collect::<Vec<_>>(), data.task_skills, "{name}");
+        assert_eq!(
+            seen.iter().copied().collect::<Vec<_>>(),
+            data.task_skills,
+            "{name}"
+        );
     }
 }
 
@@ -41,16 +57,40 @@ fn the_four_data_sets_have_6_12_5_and_12_distinct_skills() {
 fn every_ground_truth_is_consistent_with_its_trajectory() {
     for name in ["hri-2d-standin", "teaching-2d-standin"] {
         let data = generate(&small(name)).unwrap();
-        assert_eq!((data.dim, data.steps, data.true_skills), (2, 200, 12), "{name}");
+        assert_eq!(
+            (data.dim, data.steps, data.true_skills),
+            (2, 200, 12),
+            "{name}"
+        );
         for gt in truths(&data.train).chain(truths(&data.test)) {
             let n = gt.skills.len();
-            assert_eq!((gt.goals.len(), gt.boundaries.len()), (n + 1, n - 1), "{name}");
-            assert!(gt.goals.windows(2).all(|w| w[0] != w[1]), "{name}: {:?}", gt.goals);
+            assert_eq!(
+                (gt.goals.len(), gt.boundaries.len()),
+                (n + 1, n - 1),
+                "{name}"
+            );
+            assert!(
+                gt.goals.windows(2).all(|w| w[0] != w[1]),
+                "{name}: {:?}",
+                gt.goals
+            );
             let g = data.goal_positions.len();
-            let ids: Vec<usize> = gt.goals.windows(2).map(|w| skill_id(w[0], w[1], g)).collect();
+            let ids: Vec<usize> = gt
+                .goals
+                .windows(2)
+                .map(|w| skill_id(w[0], w[1], g))
+                .collect();
             assert_eq!(ids, gt.skills, "{name}");
-            assert!(gt.boundaries.windows(2).all(|w| w[0] < w[1]), "{name}: {:?}", gt.boundaries);
-            assert!(gt.boundaries.iter().all(|&b| b > 0 && b < 199), "{name}: {:?}", gt.boundaries);
+            assert!(
+                gt.boundaries.windows(2).all(|w| w[0] < w[1]),
+                "{name}: {:?}",
+                gt.boundaries
+            );
+            assert!(
+                gt.boundaries.iter().all(|&b| b > 0 && b < 199),
+                "{name}: {:?}",
+                gt.boundaries
+            );
         }
     }
 }
@@ -66,7 +106,9 @@ fn stand_in_trajectories_start_and_end_at_their_goals() {
             let gt = t.truth.as_ref().unwrap();
             let near = |step: usize, goal: usize, tol: f64| {
                 let g = &data.goal_positions[goal];
-                let d = ((t.values[step * 2] as f64 - g[0]).powi(2) + (t.values[step * 2 + 1] as f64 - g[1]).powi(2)).sqrt();
+                let d = ((t.values[step * 2] as f64 - g[0]).powi(2)
+                    + (t.values[step * 2 + 1] as f64 - g[1]).powi(2))
+                .sqrt();
                 assert!(d < tol, "{name}: step {step} is {d} from goal {goal}");
             };
             near(0, gt.goals[0], 0.6);
@@ -78,21 +120,36 @@ fn stand_in_trajectories_start_and_end_at_their_goals() {
 #[test]
 fn hri_cuts_span_2_to_5_goals_along_the_task_cycle() {
     let cfg = small("hri-2d-standin");
-    let DataSource::HriStandin(hri) = &cfg.source else { unreachable!() };
+    let DataSource::HriStandin(hri) = &cfg.source else {
+        unreachable!()
+    };
     let data = generate(&cfg).unwrap();
     let cycle = &hri.task;
-    let edges: BTreeSet<(usize, usize)> = (0..cycle.len()).map(|i| (cycle[i], cycle[(i + 1) % cycle.len()])).collect();
+    let edges: BTreeSet<(usize, usize)> = (0..cycle.len())
+        .map(|i| (cycle[i], cycle[(i + 1) % cycle.len()]))
+        .collect();
     let mut counts = BTreeSet::new();
     for gt in truths(&data.train) {
         counts.insert(gt.skills.len());
         for w in gt.goals.windows(2) {
-            assert!(edges.contains(&(w[0], w[1])), "transition {w:?} is not in the task cycle {cycle:?}");
+            assert!(
+                edges.contains(&(w[0], w[1])),
+                "transition {w:?} is not in the task cycle {cycle:?}"
+            );
         }
     }
-    assert_eq!(counts, BTreeSet::from([1, 2, 3, 4]), "2 to 5 goals are 1 to 4 skills");
+    assert_eq!(
+        counts,
+        BTreeSet::from([1, 2, 3, 4]),
+        "2 to 5 goals are 1 to 4 skills"
+    );
     assert_eq!(data.train.len(), 2_000);
     assert_eq!(data.test.len(), 200);
-    assert_eq!(hri.task_skills(), vec![0, 4, 5, 7, 9], "0→1, 1→2, 1→3, 2→1, 3→0");
+    assert_eq!(
+        hri.task_skills(),
+        vec![0, 4, 5, 7, 9],
+        "0→1, 1→2, 1→3, 2→1, 3→0"
+    );
 }
 
 #[test]
@@ -106,7 +163,9 @@ fn teaching_demonstrations_have_1_3_or_5_skills_by_box_count() {
         }
     }
     // Every ordered pair of the four places occurs as a transition.
-    let pairs: BTreeSet<(usize, usize)> = truths(&data.train).flat_map(|g| g.goals.windows(2).map(|w| (w[0], w[1])).collect::<Vec<_>>()).collect();
+    let pairs: BTreeSet<(usize, usize)> = truths(&data.train)
+        .flat_map(|g| g.goals.windows(2).map(|w| (w[0], w[1])).collect::<Vec<_>>())
+        .collect();
     assert_eq!(pairs.len(), 12);
 }
 
@@ -118,7 +177,11 @@ fn stand_ins_are_pure_functions_of_their_config() {
         assert_eq!((&a.train, &a.test), (&b.train, &b.test), "{name}");
         let mut other = cfg.clone();
         other.seed = 1;
-        assert_ne!(a.train[0].values, generate(&other).unwrap().train[0].values, "{name}");
+        assert_ne!(
+            a.train[0].values,
+            generate(&other).unwrap().train[0].values,
+            "{name}"
+        );
         // The test set comes from held-out executions or demonstrations.
         assert!(a.test.iter().all(|t| !a.train.contains(t)), "{name}");
     }
@@ -129,18 +192,41 @@ fn the_paper_counts_are_the_presets() {
     let hri = generate(&DataConfig::preset("hri-2d-standin").unwrap()).unwrap();
     assert_eq!((hri.train.len(), hri.test.len()), (30_000, 1_000));
     let cfg = DataConfig::preset("teaching-2d-standin").unwrap();
-    let DataSource::TeachingStandin(t) = &cfg.source else { unreachable!() };
-    assert_eq!((t.demonstrations, t.train_per_count, t.boxes.clone()), (223, 5_000, vec![1, 2, 3]));
+    let DataSource::TeachingStandin(t) = &cfg.source else {
+        unreachable!()
+    };
+    assert_eq!(
+        (t.demonstrations, t.train_per_count, t.boxes.clone()),
+        (223, 5_000, vec![1, 2, 3])
+    );
 }
 
 #[test]
 fn run_presets_keep_table_one_and_name_the_stand_ins() {
     let hri = RunConfig::preset("hri-2d-standin").unwrap();
     hri.validate().unwrap();
-    assert_eq!((hri.model.n_max, hri.model.skills, hri.train.gamma_d, hri.train.mu_d, hri.train.p_sigma), (4, 6, 10.0, 0.5, 0.15));
+    assert_eq!(
+        (
+            hri.model.n_max,
+            hri.model.skills,
+            hri.train.gamma_d,
+            hri.train.mu_d,
+            hri.train.p_sigma
+        ),
+        (4, 6, 10.0, 0.5, 0.15)
+    );
     let teach = RunConfig::preset("teaching-2d-standin").unwrap();
     teach.validate().unwrap();
-    assert_eq!((teach.model.hidden, teach.model.n_max, teach.model.skills, teach.train.lr, teach.train.mu_d), (32, 5, 12, 5e-4, -0.5));
+    assert_eq!(
+        (
+            teach.model.hidden,
+            teach.model.n_max,
+            teach.model.skills,
+            teach.train.lr,
+            teach.train.mu_d
+        ),
+        (32, 5, 12, 5e-4, -0.5)
+    );
     for c in [&hri, &teach] {
         assert!(c.data.name.ends_with("-standin"), "{}", c.data.name);
     }
@@ -148,14 +234,18 @@ fn run_presets_keep_table_one_and_name_the_stand_ins() {
 
 fn hri_field(edit: impl Fn(&mut HriConfig)) -> String {
     let mut cfg = DataConfig::preset("hri-2d-standin").unwrap();
-    let DataSource::HriStandin(h) = &mut cfg.source else { unreachable!() };
+    let DataSource::HriStandin(h) = &mut cfg.source else {
+        unreachable!()
+    };
     edit(h);
     cfg.validate().unwrap_err().field
 }
 
 fn teaching_field(edit: impl Fn(&mut TeachingConfig)) -> String {
     let mut cfg = DataConfig::preset("teaching-2d-standin").unwrap();
-    let DataSource::TeachingStandin(t) = &mut cfg.source else { unreachable!() };
+    let DataSource::TeachingStandin(t) = &mut cfg.source else {
+        unreachable!()
+    };
     edit(t);
     cfg.validate().unwrap_err().field
 }
@@ -164,17 +254,54 @@ fn teaching_field(edit: impl Fn(&mut TeachingConfig)) -> String {
 fn bad_stand_in_configs_name_their_field() {
     assert_eq!(hri_field(|h| h.task = vec![0, 1, 0, 0]), "data.source.task");
     assert_eq!(hri_field(|h| h.task = vec![0, 1, 4]), "data.source.task");
-    assert_eq!(hri_field(|h| h.task = vec![1, 2, 1]), "data.source.task", "the last goal must move on to the first");
-    assert_eq!(hri_field(|h| h.goals_per_cut = [1, 5]), "data.source.goals_per_cut");
+    assert_eq!(
+        hri_field(|h| h.task = vec![1, 2, 1]),
+        "data.source.task",
+        "the last goal must move on to the first"
+    );
+    assert_eq!(
+        hri_field(|h| h.goals_per_cut = [1, 5]),
+        "data.source.goals_per_cut"
+    );
     assert_eq!(hri_field(|h| h.cuts = 0), "data.source.cuts");
-    assert_eq!(hri_field(|h| h.goals = vec![vec![0.0, 0.0], vec![0.0, 0.0]]), "data.source.goals");
-    assert_eq!(hri_field(|h| h.human.hesitation_probability = 1.5), "data.source.human.hesitation_probability");
-    assert_eq!(hri_field(|h| h.human.dwell = [0.9, 0.3]), "data.source.human.dwell");
-    assert_eq!(hri_field(|h| h.human.tracking_std = f64::NAN), "data.source.human.tracking_std");
-    assert_eq!(hri_field(|h| h.human.duration = 0.01), "data.source.human.duration");
-    assert_eq!(teaching_field(|t| t.boxes = vec![0, 1]), "data.source.boxes");
-    assert_eq!(teaching_field(|t| t.boxes = vec![2, 2]), "data.source.boxes");
-    assert_eq!(teaching_field(|t| t.demonstrations = 2), "data.source.demonstrations");
-    assert_eq!(teaching_field(|t| t.carry_slowdown = 0.0), "data.source.carry_slowdown");
-    assert_eq!(teaching_field(|t| t.augmentation_std = -1.0), "data.source.augmentation_std");
+    assert_eq!(
+        hri_field(|h| h.goals = vec![vec![0.0, 0.0], vec![0.0, 0.0]]),
+        "data.source.goals"
+    );
+    assert_eq!(
+        hri_field(|h| h.human.hesitation_probability = 1.5),
+        "data.source.human.hesitation_probability"
+    );
+    assert_eq!(
+        hri_field(|h| h.human.dwell = [0.9, 0.3]),
+        "data.source.human.dwell"
+    );
+    assert_eq!(
+        hri_field(|h| h.human.tracking_std = f64::NAN),
+        "data.source.human.tracking_std"
+    );
+    assert_eq!(
+        hri_field(|h| h.human.duration = 0.01),
+        "data.source.human.duration"
+    );
+    assert_eq!(
+        teaching_field(|t| t.boxes = vec![0, 1]),
+        "data.source.boxes"
+    );
+    assert_eq!(
+        teaching_field(|t| t.boxes = vec![2, 2]),
+        "data.source.boxes"
+    );
+    assert_eq!(
+        teaching_field(|t| t.demonstrations = 2),
+        "data.source.demonstrations"
+    );
+    assert_eq!(
+        teaching_field(|t| t.carry_slowdown = 0.0),
+        "data.source.carry_slowdown"
+    );
+    assert_eq!(
+        teaching_field(|t| t.augmentation_std = -1.0),
+        "data.source.augmentation_std"
+    );
 }

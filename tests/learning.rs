@@ -1,7 +1,7 @@
-//! The model learns: a reduced 1-D setting, fixed seed, must segment the test
-//! set with boundary F1 >= 0.8 (±5 steps) at some evaluation. About a minute and a half in release
-//! mode on one core. The setting and the margin seen over 5 seeds are in
-//! docs/model.md ("CI learning check").
+//! The model learns: a reduced 1-D setting, fixed seed, must end with every
+//! skill found and the test set segmented with boundary F1 >= 0.8 (±5 steps).
+//! About a minute and a half in release mode on one core. The setting and the
+//! margin seen over 5 seeds are in docs/model.md ("CI learning check").
 
 use std::process::Command;
 
@@ -14,8 +14,9 @@ fn reduced_1d_setting_learns_to_segment() {
         .unwrap();
     assert!(out.status.success());
     let mut cfg: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    // Reduced setting: 6,000 training trajectories, batch 32, K = 10, and the
-    // Table I schedules compressed to the run length.
+    // Reduced setting: 6,000 training trajectories, batch 32, K = 10, the
+    // Table I schedules compressed to the run length, and the paper specs'
+    // procedure scaled down: an averaged test model and 3 restarts of 300.
     let iterations = 9000;
     cfg["data"]["source"]["train_per_count"] = 2000.into();
     cfg["data"]["source"]["test_per_count"] = 100.into();
@@ -28,6 +29,8 @@ fn reduced_1d_setting_learns_to_segment() {
     for s in ["c_d", "c_s", "temperature"] {
         t[s]["iterations"] = iterations.into();
     }
+    t["ema"] = 0.99.into();
+    t["restarts"] = serde_json::json!({"candidates": 3, "iterations": 300});
     let tmp = tempfile::tempdir().unwrap();
     let path = tmp.path().join("reduced.json");
     std::fs::write(&path, serde_json::to_vec(&cfg).unwrap()).unwrap();
@@ -43,25 +46,18 @@ fn reduced_1d_setting_learns_to_segment() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    // "Reach": the best boundary F1 over the evaluations (it swings from one
-    // evaluation to the next because boundaries sit on flat stretches at the goals).
+    // The final evaluation: the averaged test model no longer jitters from one
+    // evaluation to the next, so the end of the run is what is checked.
     let curve = std::fs::read_to_string(run.join("curve.csv")).unwrap();
     let header: Vec<&str> = curve.lines().next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let (f1_col, missed_col) = (col("boundary_f1"), col("missed_skills"));
-    let rows: Vec<Vec<&str>> = curve
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').collect())
-        .collect();
-    let best = rows
-        .iter()
-        .map(|r| r[f1_col].parse::<f64>().unwrap())
-        .fold(0.0, f64::max);
-    let missed = rows.last().unwrap()[missed_col];
-    eprintln!("reduced 1-D, seed 0: best boundary F1 {best:.3}, missed skills at the end {missed}");
+    let last: Vec<&str> = curve.lines().last().unwrap().split(',').collect();
+    let f1: f64 = last[col("boundary_f1")].parse().unwrap();
+    let missed = last[col("missed_skills")];
+    eprintln!("reduced 1-D, seed 0: final boundary F1 {f1:.3}, missed skills {missed}");
+    assert_eq!(missed, "0", "a skill was missed; curve:\n{curve}");
     assert!(
-        best >= 0.8,
-        "boundary F1 never reached 0.8 (best {best:.3}); curve:\n{curve}"
+        f1 >= 0.8,
+        "final boundary F1 {f1:.3} is below 0.8; curve:\n{curve}"
     );
 }

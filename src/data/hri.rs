@@ -56,7 +56,12 @@ impl HriConfig {
     /// corners of the square ±1).
     pub fn paper() -> Self {
         Self {
-            goals: vec![vec![-1.0, -1.0], vec![1.0, -1.0], vec![1.0, 1.0], vec![-1.0, 1.0]],
+            goals: vec![
+                vec![-1.0, -1.0],
+                vec![1.0, -1.0],
+                vec![1.0, 1.0],
+                vec![-1.0, 1.0],
+            ],
             task: vec![0, 1, 2, 1, 3],
             cycles: 8,
             executions: 10,
@@ -73,7 +78,9 @@ impl HriConfig {
 
     /// The goal visits of one execution: the cycle `cycles` times, back at its start.
     pub fn visits(&self) -> Vec<usize> {
-        let mut v: Vec<usize> = (0..self.cycles).flat_map(|_| self.task.iter().copied()).collect();
+        let mut v: Vec<usize> = (0..self.cycles)
+            .flat_map(|_| self.task.iter().copied())
+            .collect();
         v.push(self.task[0]);
         v
     }
@@ -81,7 +88,11 @@ impl HriConfig {
     /// The skill ids of the task graph: one per distinct transition of the cycle, sorted.
     pub fn task_skills(&self) -> Vec<usize> {
         let g = self.goals.len();
-        let mut ids: Vec<usize> = self.visits().windows(2).map(|w| skill_id(w[0], w[1], g)).collect();
+        let mut ids: Vec<usize> = self
+            .visits()
+            .windows(2)
+            .map(|w| skill_id(w[0], w[1], g))
+            .collect();
         ids.sort_unstable();
         ids.dedup();
         ids
@@ -97,16 +108,36 @@ pub fn generate_hri(cfg: &DataConfig, hri: &HriConfig) -> Dataset {
             .map(|e| execute(hri, &mut stream_rng(cfg.seed, domain, e as u64)))
             .collect();
         let mut rng = stream_rng(cfg.seed, CUTS, index);
-        let bases: Vec<Base> = (0..cuts).map(|_| cut(hri, &runs, &mut rng, cfg.steps)).collect();
-        augmented(&bases, count, hri.goals[0].len(), &augmenter, &mut stream_rng(cfg.seed, AUGMENT, index))
+        let bases: Vec<Base> = (0..cuts)
+            .map(|_| cut(hri, &runs, &mut rng, cfg.steps))
+            .collect();
+        augmented(
+            &bases,
+            count,
+            hri.goals[0].len(),
+            &augmenter,
+            &mut stream_rng(cfg.seed, AUGMENT, index),
+        )
     };
     let g = hri.goals.len();
     Dataset {
         name: cfg.name.clone(),
         dim: hri.goals[0].len(),
         steps: cfg.steps,
-        train: split(TRAIN_EXECUTION, hri.executions, hri.cuts, hri.train_trajectories, 0),
-        test: split(TEST_EXECUTION, hri.test_executions, hri.test_cuts, hri.test_trajectories, 1),
+        train: split(
+            TRAIN_EXECUTION,
+            hri.executions,
+            hri.cuts,
+            hri.train_trajectories,
+            0,
+        ),
+        test: split(
+            TEST_EXECUTION,
+            hri.test_executions,
+            hri.test_cuts,
+            hri.test_trajectories,
+            1,
+        ),
         goal_positions: hri.goals.clone(),
         true_skills: g * (g - 1),
         task_skills: hri.task_skills(),
@@ -158,7 +189,10 @@ fn cut(hri: &HriConfig, runs: &[Performance], rng: &mut Pcg64, steps: usize) -> 
     let mut values = Vec::with_capacity(steps * run.dim);
     resample(&run.times, &run.values, run.dim, window, steps, &mut values);
     let truth = truth_in_steps(&truth, window, steps).expect("validated: segments span many steps");
-    Base { values, truth: Some(truth) }
+    Base {
+        values,
+        truth: Some(truth),
+    }
 }
 
 /// The first `n` training cuts of data seed 0 as the tracker recorded them (the
@@ -173,12 +207,17 @@ pub fn example_cuts(hri: &HriConfig, n: usize) -> Vec<Recording> {
             let c = draw_cut(hri, &runs, &mut rng);
             let run = &runs[c.run];
             let ([t0, t1], truth) = window_and_truth(hri, run, c);
-            let keep: Vec<usize> = (0..run.times.len()).filter(|&j| (t0..=t1).contains(&run.times[j])).collect();
+            let keep: Vec<usize> = (0..run.times.len())
+                .filter(|&j| (t0..=t1).contains(&run.times[j]))
+                .collect();
             Recording {
                 id: format!("cut-{i}"),
                 dim: run.dim,
                 times: keep.iter().map(|&j| run.times[j]).collect(),
-                values: keep.iter().flat_map(|&j| run.values[j * run.dim..(j + 1) * run.dim].to_vec()).collect(),
+                values: keep
+                    .iter()
+                    .flat_map(|&j| run.values[j * run.dim..(j + 1) * run.dim].to_vec())
+                    .collect(),
                 truth: Some(truth),
             }
         })

@@ -223,13 +223,25 @@ fn movement(
     let mut subs = Vec::with_capacity(3);
     if rng.gen::<f64>() < human.hesitation_probability {
         let at = uniform(rng, human.hesitation_at);
-        let first = Sub { start, length: primary, amp: at };
+        let first = Sub {
+            start,
+            length: primary,
+            amp: at,
+        };
         let gap = uniform(rng, human.hesitation_pause);
         let rest_length = HESITATION_REST_LENGTH * primary;
         subs.push(first);
-        subs.push(Sub { start: (first.end() + gap).max(start + 0.5 * primary), length: rest_length, amp: 1.0 + over - at });
+        subs.push(Sub {
+            start: (first.end() + gap).max(start + 0.5 * primary),
+            length: rest_length,
+            amp: 1.0 + over - at,
+        });
     } else {
-        subs.push(Sub { start, length: primary, amp: 1.0 + over });
+        subs.push(Sub {
+            start,
+            length: primary,
+            amp: 1.0 + over,
+        });
     }
     let prev = *subs.last().expect("one submovement at least");
     subs.push(Sub {
@@ -296,7 +308,11 @@ fn jitter(rng: &mut Pcg64, x: &[f64], std: f64) -> Vec<f64> {
 }
 
 fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 fn normal(rng: &mut Pcg64) -> f64 {
@@ -318,7 +334,12 @@ mod tests {
     use rand::SeedableRng;
 
     fn square() -> Vec<Vec<f64>> {
-        vec![vec![-1.0, -1.0], vec![1.0, -1.0], vec![1.0, 1.0], vec![-1.0, 1.0]]
+        vec![
+            vec![-1.0, -1.0],
+            vec![1.0, -1.0],
+            vec![1.0, 1.0],
+            vec![-1.0, 1.0],
+        ]
     }
 
     #[test]
@@ -343,7 +364,14 @@ mod tests {
     fn movements_take_human_times_and_stay_near_the_goal_square() {
         let human = HumanVariation::teaching();
         let mut rng = Pcg64::seed_from_u64(2);
-        let p = perform(&mut rng, &human, &square(), &[0, 2, 3], Some([0.1, 0.4]), |_| 1.2);
+        let p = perform(
+            &mut rng,
+            &human,
+            &square(),
+            &[0, 2, 3],
+            Some([0.1, 0.4]),
+            |_| 1.2,
+        );
         let total = p.times.last().unwrap();
         assert!((1.5..8.0).contains(total), "total {total}s");
         assert!(p.values.iter().all(|x| x.abs() < 2.0));

@@ -32,11 +32,11 @@ use thiserror::Error;
 use crate::config::ConfigError;
 
 pub use augment::Augmenter;
+pub use batch::{BatchError, Batcher, BatcherState};
 pub use hri::HriConfig;
 pub use human::HumanVariation;
-pub use recordings::{CsvConfig, CsvError};
-pub use batch::{BatchError, Batcher, BatcherState};
 pub use presets::PRESETS;
+pub use recordings::{CsvConfig, CsvError};
 pub use standardize::Standardizer;
 
 /// Which generator makes the data, with its parameters.

@@ -4,11 +4,19 @@
 
 use std::path::Path;
 
-use super::{min_distance, CsvConfig, DataConfig, DataSource, HriConfig, HumanVariation, SyntheticConfig, TeachingConfig};
+use super::{
+    min_distance, CsvConfig, DataConfig, DataSource, HriConfig, HumanVariation, SyntheticConfig,
+    TeachingConfig,
+};
 use crate::config::ConfigError;
 
 /// Names accepted by [`DataConfig::preset`]; the stand-ins say so in their names.
-pub const PRESETS: [&str; 4] = ["synthetic-1d", "synthetic-3d", "hri-2d-standin", "teaching-2d-standin"];
+pub const PRESETS: [&str; 4] = [
+    "synthetic-1d",
+    "synthetic-3d",
+    "hri-2d-standin",
+    "teaching-2d-standin",
+];
 
 /// T of the paper (Sec. III-A).
 const STEPS: usize = 200;
@@ -25,7 +33,11 @@ impl DataConfig {
     /// The named data set with data seed 0.
     pub fn preset(name: &str) -> Result<Self, ConfigError> {
         let source = match name {
-            "synthetic-1d" => DataSource::Synthetic(SyntheticConfig::paper(vec![vec![-1.0], vec![0.0], vec![1.0]])),
+            "synthetic-1d" => DataSource::Synthetic(SyntheticConfig::paper(vec![
+                vec![-1.0],
+                vec![0.0],
+                vec![1.0],
+            ])),
             // Regular tetrahedron: alternate corners of the cube ±1, all 6 distances 2√2.
             "synthetic-3d" => DataSource::Synthetic(SyntheticConfig::paper(vec![
                 vec![1.0, 1.0, 1.0],
@@ -54,7 +66,9 @@ impl DataConfig {
     /// The recordings in the CSV file `path`, named `csv:<file stem>`, prepared with
     /// [`CsvConfig::new`]'s defaults (T = 200, no augmentation).
     pub fn recordings(path: &str) -> Self {
-        let stem = Path::new(path).file_stem().map_or(path.into(), |s| s.to_string_lossy());
+        let stem = Path::new(path)
+            .file_stem()
+            .map_or(path.into(), |s| s.to_string_lossy());
         Self {
             name: format!("csv:{stem}"),
             seed: 0,
@@ -104,7 +118,11 @@ fn range(field: &str, [lo, hi]: [f64; 2], min: f64, example: &str) -> Result<(),
     if lo.is_finite() && hi.is_finite() && min <= lo && lo <= hi {
         Ok(())
     } else {
-        Err(bad(field, format!("[{lo}, {hi}]"), &format!("need finite {min} <= lo <= hi, e.g. {example}")))
+        Err(bad(
+            field,
+            format!("[{lo}, {hi}]"),
+            &format!("need finite {min} <= lo <= hi, e.g. {example}"),
+        ))
     }
 }
 
@@ -120,11 +138,19 @@ fn at_least(field: &str, v: usize, min: usize, fix: &str) -> Result<(), ConfigEr
 fn validate_goals(field: &str, goals: &[Vec<f64>]) -> Result<(), ConfigError> {
     let shown = || format!("{goals:?}");
     if goals.len() < 2 {
-        return Err(bad(field, shown(), "give at least 2 goals: a skill moves between two"));
+        return Err(bad(
+            field,
+            shown(),
+            "give at least 2 goals: a skill moves between two",
+        ));
     }
     let dim = goals[0].len();
     if dim == 0 || goals.iter().any(|g| g.len() != dim) {
-        return Err(bad(field, shown(), "every goal needs the same number (>= 1) of coordinates"));
+        return Err(bad(
+            field,
+            shown(),
+            "every goal needs the same number (>= 1) of coordinates",
+        ));
     }
     if goals.iter().flatten().any(|x| !x.is_finite()) {
         return Err(bad(field, shown(), "goal coordinates must be finite"));
@@ -141,7 +167,11 @@ impl HumanVariation {
         let f = |name: &str| format!("{prefix}.{name}");
         positive(&f("sample_rate"), self.sample_rate, "rate in Hz")?;
         if !(self.duration.is_finite() && self.duration >= 0.1) {
-            return Err(bad(&f("duration"), self.duration, "a human movement lasts at least 0.1 s; use e.g. 0.8"));
+            return Err(bad(
+                &f("duration"),
+                self.duration,
+                "a human movement lasts at least 0.1 s; use e.g. 0.8",
+            ));
         }
         for (name, v) in [
             ("duration_spread", self.duration_spread),
@@ -155,17 +185,34 @@ impl HumanVariation {
         range(&f("dwell"), self.dwell, 0.0, "[0.3, 0.9]")?;
         let [mean, std] = self.overshoot;
         if !(mean.is_finite() && mean.abs() < 0.5 && std.is_finite() && std >= 0.0) {
-            return Err(bad(&f("overshoot"), format!("[{mean}, {std}]"), "give [mean, std] with |mean| < 0.5 and std >= 0, e.g. [0.04, 0.04]"));
+            return Err(bad(
+                &f("overshoot"),
+                format!("[{mean}, {std}]"),
+                "give [mean, std] with |mean| < 0.5 and std >= 0, e.g. [0.04, 0.04]",
+            ));
         }
         let p = self.hesitation_probability;
         if !(0.0..=1.0).contains(&p) {
-            return Err(bad(&f("hesitation_probability"), p, "a probability in [0, 1]"));
+            return Err(bad(
+                &f("hesitation_probability"),
+                p,
+                "a probability in [0, 1]",
+            ));
         }
         range(&f("hesitation_at"), self.hesitation_at, 0.0, "[0.75, 0.9]")?;
         if self.hesitation_at[1] >= 1.0 {
-            return Err(bad(&f("hesitation_at"), self.hesitation_at[1], "a hesitation happens before the goal: keep hi < 1"));
+            return Err(bad(
+                &f("hesitation_at"),
+                self.hesitation_at[1],
+                "a hesitation happens before the goal: keep hi < 1",
+            ));
         }
-        range(&f("hesitation_pause"), self.hesitation_pause, f64::MIN, "[-0.05, 0.25]")
+        range(
+            &f("hesitation_pause"),
+            self.hesitation_pause,
+            f64::MIN,
+            "[-0.05, 0.25]",
+        )
     }
 }
 
@@ -174,24 +221,61 @@ impl HriConfig {
         validate_goals("data.source.goals", &self.goals)?;
         let g = self.goals.len();
         let task = &self.task;
-        let wraps = task.len() >= 2 && task.iter().zip(task.iter().cycle().skip(1)).all(|(a, b)| a != b);
+        let wraps = task.len() >= 2
+            && task
+                .iter()
+                .zip(task.iter().cycle().skip(1))
+                .all(|(a, b)| a != b);
         if !wraps || task.iter().any(|&k| k >= g) {
             return Err(bad("data.source.task", format!("{task:?}"), &format!("list >= 2 goal indices below {g}, none equal to the next (the last moves on to the first)")));
         }
-        at_least("data.source.cycles", self.cycles, 1, "an execution runs the task at least once")?;
-        at_least("data.source.executions", self.executions, 1, "cut from at least 1 execution")?;
+        at_least(
+            "data.source.cycles",
+            self.cycles,
+            1,
+            "an execution runs the task at least once",
+        )?;
+        at_least(
+            "data.source.executions",
+            self.executions,
+            1,
+            "cut from at least 1 execution",
+        )?;
         at_least("data.source.cuts", self.cuts, 1, "make at least 1 cut")?;
-        at_least("data.source.train_trajectories", self.train_trajectories, 1, "make at least 1 training trajectory")?;
+        at_least(
+            "data.source.train_trajectories",
+            self.train_trajectories,
+            1,
+            "make at least 1 training trajectory",
+        )?;
         if self.test_trajectories > 0 {
-            at_least("data.source.test_executions", self.test_executions, 1, "a test set needs at least 1 held-out execution")?;
-            at_least("data.source.test_cuts", self.test_cuts, 1, "a test set needs at least 1 cut")?;
+            at_least(
+                "data.source.test_executions",
+                self.test_executions,
+                1,
+                "a test set needs at least 1 held-out execution",
+            )?;
+            at_least(
+                "data.source.test_cuts",
+                self.test_cuts,
+                1,
+                "a test set needs at least 1 cut",
+            )?;
         }
         let visits = self.cycles * task.len() + 1;
         let [lo, hi] = self.goals_per_cut;
         if !(2 <= lo && lo <= hi && hi <= visits) {
-            return Err(bad("data.source.goals_per_cut", format!("[{lo}, {hi}]"), &format!("need 2 <= lo <= hi <= {visits} (the goal visits of one execution)")));
+            return Err(bad(
+                "data.source.goals_per_cut",
+                format!("[{lo}, {hi}]"),
+                &format!("need 2 <= lo <= hi <= {visits} (the goal visits of one execution)"),
+            ));
         }
-        non_negative("data.source.augmentation_std", self.augmentation_std, "fraction of d_min")?;
+        non_negative(
+            "data.source.augmentation_std",
+            self.augmentation_std,
+            "fraction of d_min",
+        )?;
         self.human.validate("data.source.human")
     }
 }
@@ -203,17 +287,40 @@ impl TeachingConfig {
         sorted.sort_unstable();
         sorted.dedup();
         if self.boxes.is_empty() || self.boxes.contains(&0) || sorted.len() != self.boxes.len() {
-            return Err(bad("data.source.boxes", format!("{:?}", self.boxes), "list distinct box counts >= 1, e.g. [1, 2, 3]"));
+            return Err(bad(
+                "data.source.boxes",
+                format!("{:?}", self.boxes),
+                "list distinct box counts >= 1, e.g. [1, 2, 3]",
+            ));
         }
         let counts = self.boxes.len();
-        at_least("data.source.demonstrations", self.demonstrations, counts, "simulate at least one demonstration per box count")?;
-        at_least("data.source.train_per_count", self.train_per_count, 1, "make at least 1 training trajectory per box count")?;
+        at_least(
+            "data.source.demonstrations",
+            self.demonstrations,
+            counts,
+            "simulate at least one demonstration per box count",
+        )?;
+        at_least(
+            "data.source.train_per_count",
+            self.train_per_count,
+            1,
+            "make at least 1 training trajectory per box count",
+        )?;
         if self.test_per_count > 0 {
-            at_least("data.source.test_demonstrations", self.test_demonstrations, counts, "a test set needs one held-out demonstration per box count")?;
+            at_least(
+                "data.source.test_demonstrations",
+                self.test_demonstrations,
+                counts,
+                "a test set needs one held-out demonstration per box count",
+            )?;
         }
         positive("data.source.carry_slowdown", self.carry_slowdown, "factor")?;
         range("data.source.edge_dwell", self.edge_dwell, 0.0, "[0.1, 0.4]")?;
-        non_negative("data.source.augmentation_std", self.augmentation_std, "fraction of d_min")?;
+        non_negative(
+            "data.source.augmentation_std",
+            self.augmentation_std,
+            "fraction of d_min",
+        )?;
         self.human.validate("data.source.human")
     }
 }
@@ -222,19 +329,41 @@ impl CsvConfig {
     /// Checks the fields and that the file exists; its contents are checked when it is read.
     pub fn validate(&self) -> Result<(), ConfigError> {
         if !Path::new(&self.path).is_file() {
-            return Err(bad("data.source.path", &self.path, "no such file; give the CSV's path relative to the working directory"));
+            return Err(bad(
+                "data.source.path",
+                &self.path,
+                "no such file; give the CSV's path relative to the working directory",
+            ));
         }
         let f = self.test_fraction;
         if !(f > 0.0 && f < 1.0) {
-            return Err(bad("data.source.test_fraction", f, "hold out a fraction in (0, 1) of the demonstrations, e.g. 0.1"));
+            return Err(bad(
+                "data.source.test_fraction",
+                f,
+                "hold out a fraction in (0, 1) of the demonstrations, e.g. 0.1",
+            ));
         }
-        for (field, n) in [("data.source.train_trajectories", self.train_trajectories), ("data.source.test_trajectories", self.test_trajectories)] {
+        for (field, n) in [
+            ("data.source.train_trajectories", self.train_trajectories),
+            ("data.source.test_trajectories", self.test_trajectories),
+        ] {
             if n == Some(0) {
-                return Err(bad(field, 0, "give at least 1, or leave it out to use the demonstrations unaugmented"));
+                return Err(bad(
+                    field,
+                    0,
+                    "give at least 1, or leave it out to use the demonstrations unaugmented",
+                ));
             }
         }
-        non_negative("data.source.augmentation_std", self.augmentation_std, "std in the file's units")?;
-        if self.augmentation_std > 0.0 && self.train_trajectories.is_none() && self.test_trajectories.is_none() {
+        non_negative(
+            "data.source.augmentation_std",
+            self.augmentation_std,
+            "std in the file's units",
+        )?;
+        if self.augmentation_std > 0.0
+            && self.train_trajectories.is_none()
+            && self.test_trajectories.is_none()
+        {
             return Err(bad("data.source.augmentation_std", self.augmentation_std, "augmentation needs train_trajectories (and test_trajectories) to say how many copies to make"));
         }
         Ok(())

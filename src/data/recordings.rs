@@ -96,7 +96,8 @@ pub fn load_csv(path: &Path) -> Result<Vec<Loaded>, CsvError> {
         row: None,
         column: None,
         problem: format!("cannot read it: {e}"),
-        fix: "check the path (relative to the working directory) and that the file is UTF-8 text".into(),
+        fix: "check the path (relative to the working directory) and that the file is UTF-8 text"
+            .into(),
     })?;
     parse_csv(&text, &file)
 }
@@ -121,12 +122,14 @@ struct Row {
 
 /// Parses CSV `text` (named `file` in errors) into checked demonstrations.
 pub fn parse_csv(text: &str, file: &str) -> Result<Vec<Loaded>, CsvError> {
-    let err = |row: Option<usize>, column: Option<(usize, String)>, problem: String, fix: &str| CsvError {
-        file: file.into(),
-        row,
-        column,
-        problem,
-        fix: fix.into(),
+    let err = |row: Option<usize>, column: Option<(usize, String)>, problem: String, fix: &str| {
+        CsvError {
+            file: file.into(),
+            row,
+            column,
+            problem,
+            fix: fix.into(),
+        }
     };
     let mut lines = text
         .lines()
@@ -134,20 +137,43 @@ pub fn parse_csv(text: &str, file: &str) -> Result<Vec<Loaded>, CsvError> {
         .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
         .filter(|(_, l)| !l.trim().is_empty());
     let Some((header_row, header)) = lines.next() else {
-        return Err(err(None, None, "the file is empty".into(), "write a header row such as `demo,t,x,y` and one row per sample"));
+        return Err(err(
+            None,
+            None,
+            "the file is empty".into(),
+            "write a header row such as `demo,t,x,y` and one row per sample",
+        ));
     };
-    let layout = parse_header(header).map_err(|(problem, fix)| err(Some(header_row), None, problem, fix))?;
+    let layout =
+        parse_header(header).map_err(|(problem, fix)| err(Some(header_row), None, problem, fix))?;
     let mut rows = Vec::new();
     for (line, text) in lines {
-        rows.push(parse_row(&layout, line, text).map_err(|(col, problem, fix)| {
-            err(Some(line), col.map(|c| (c + 1, layout.names[c].clone())), problem, fix)
-        })?);
+        rows.push(
+            parse_row(&layout, line, text).map_err(|(col, problem, fix)| {
+                err(
+                    Some(line),
+                    col.map(|c| (c + 1, layout.names[c].clone())),
+                    problem,
+                    fix,
+                )
+            })?,
+        );
     }
     if rows.is_empty() {
-        return Err(err(Some(header_row), None, "the file has a header but no samples".into(), "add one row per sample below the header"));
+        return Err(err(
+            Some(header_row),
+            None,
+            "the file has a header but no samples".into(),
+            "add one row per sample below the header",
+        ));
     }
     group(&layout, rows).map_err(|(row, col, problem, fix)| {
-        err(Some(row), col.map(|c| (c + 1, layout.names[c].clone())), problem, fix)
+        err(
+            Some(row),
+            col.map(|c| (c + 1, layout.names[c].clone())),
+            problem,
+            fix,
+        )
     })
 }
 
@@ -157,25 +183,59 @@ fn parse_header(header: &str) -> Result<Layout, HeaderProblem> {
     let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
     if names.len() == 1 {
         if let Some(d) = other_delimiter(header) {
-            return Err((format!("the header is one column and contains {d}: the file is not comma-separated"), "separate the columns with commas (`demo,t,x,y`)"));
+            return Err((
+                format!(
+                    "the header is one column and contains {d}: the file is not comma-separated"
+                ),
+                "separate the columns with commas (`demo,t,x,y`)",
+            ));
         }
     }
     if names.len() < 3 {
-        return Err((format!("the header has {} column(s)", names.len()), "give a demonstration id, a time or step, and one column per dimension (`demo,t,x,y`)"));
+        return Err((
+            format!("the header has {} column(s)", names.len()),
+            "give a demonstration id, a time or step, and one column per dimension (`demo,t,x,y`)",
+        ));
     }
-    if let Some((i, n)) = names.iter().enumerate().find(|(i, n)| n.is_empty() || names[..*i].contains(n)) {
-        return Err((format!("column {} is named `{n}`, empty or already used", i + 1), "give every column a distinct name"));
+    if let Some((i, n)) = names
+        .iter()
+        .enumerate()
+        .find(|(i, n)| n.is_empty() || names[..*i].contains(n))
+    {
+        return Err((
+            format!("column {} is named `{n}`, empty or already used", i + 1),
+            "give every column a distinct name",
+        ));
     }
-    let find = |want: &str| names.iter().skip(2).position(|n| n.eq_ignore_ascii_case(want)).map(|p| p + 2);
+    let find = |want: &str| {
+        names
+            .iter()
+            .skip(2)
+            .position(|n| n.eq_ignore_ascii_case(want))
+            .map(|p| p + 2)
+    };
     let (segment, skill) = (find("segment"), find("skill"));
     if segment.is_some() && skill.is_none() {
-        return Err(("there is a `segment` column but no `skill` column".into(), "add a `skill` column (an integer id per segment), or drop `segment`"));
+        return Err((
+            "there is a `segment` column but no `skill` column".into(),
+            "add a `skill` column (an integer id per segment), or drop `segment`",
+        ));
     }
-    let dims: Vec<usize> = (2..names.len()).filter(|c| Some(*c) != segment && Some(*c) != skill).collect();
+    let dims: Vec<usize> = (2..names.len())
+        .filter(|c| Some(*c) != segment && Some(*c) != skill)
+        .collect();
     if dims.is_empty() {
-        return Err(("no dimension columns".into(), "add one column per dimension after the id and time columns"));
+        return Err((
+            "no dimension columns".into(),
+            "add one column per dimension after the id and time columns",
+        ));
     }
-    Ok(Layout { names, dims, segment, skill })
+    Ok(Layout {
+        names,
+        dims,
+        segment,
+        skill,
+    })
 }
 
 /// A delimiter other than a comma that `line` seems to use, quoted for a message.
@@ -191,25 +251,61 @@ type RowProblem = (Option<usize>, String, &'static str);
 fn parse_row(layout: &Layout, line: usize, text: &str) -> Result<Row, RowProblem> {
     let fields: Vec<&str> = text.split(',').map(str::trim).collect();
     if fields.len() != layout.names.len() {
-        let hint = other_delimiter(text).map_or(String::new(), |d| format!(" (it contains {d}: a wrong delimiter?)"));
-        return Err((None, format!("the row has {} field(s), the header has {}{hint}", fields.len(), layout.names.len()), "give every row one value per header column, separated by commas"));
+        let hint = other_delimiter(text).map_or(String::new(), |d| {
+            format!(" (it contains {d}: a wrong delimiter?)")
+        });
+        return Err((
+            None,
+            format!(
+                "the row has {} field(s), the header has {}{hint}",
+                fields.len(),
+                layout.names.len()
+            ),
+            "give every row one value per header column, separated by commas",
+        ));
     }
     if fields[0].is_empty() {
-        return Err((Some(0), "the demonstration id is empty".into(), "give every row the id of its demonstration"));
+        return Err((
+            Some(0),
+            "the demonstration id is empty".into(),
+            "give every row the id of its demonstration",
+        ));
     }
-    let time = number(fields[1]).map_err(|p| (Some(1), p, "write the time or step as a finite number"))?;
+    let time =
+        number(fields[1]).map_err(|p| (Some(1), p, "write the time or step as a finite number"))?;
     let mut values = Vec::with_capacity(layout.dims.len());
     for &c in &layout.dims {
         values.push(match fields[c] {
             "" => None,
-            s => Some(number(s).map_err(|p| (Some(c), p, "write a finite decimal number, or drop the sample"))?),
+            s => Some(number(s).map_err(|p| {
+                (
+                    Some(c),
+                    p,
+                    "write a finite decimal number, or drop the sample",
+                )
+            })?),
         });
     }
     let label = |c: Option<usize>| -> Result<Option<usize>, RowProblem> {
-        c.map(|c| fields[c].parse::<usize>().map_err(|_| (Some(c), format!("`{}` is not an integer >= 0", fields[c]), "label every row's segment and skill with integer ids >= 0")))
-            .transpose()
+        c.map(|c| {
+            fields[c].parse::<usize>().map_err(|_| {
+                (
+                    Some(c),
+                    format!("`{}` is not an integer >= 0", fields[c]),
+                    "label every row's segment and skill with integer ids >= 0",
+                )
+            })
+        })
+        .transpose()
     };
-    Ok(Row { line, id: fields[0].to_string(), time, values, segment: label(layout.segment)?, skill: label(layout.skill)? })
+    Ok(Row {
+        line,
+        id: fields[0].to_string(),
+        time,
+        values,
+        segment: label(layout.segment)?,
+        skill: label(layout.skill)?,
+    })
 }
 
 fn number(s: &str) -> Result<f64, String> {
@@ -231,7 +327,17 @@ fn group(layout: &Layout, rows: Vec<Row>) -> Result<Vec<Loaded>, GroupProblem> {
     for i in 1..=rows.len() {
         if i < rows.len() && rows[i].id == rows[start].id {
             if rows[i].time <= rows[i - 1].time {
-                return Err((rows[i].line, Some(1), format!("time {} does not increase (row {} has {})", rows[i].time, rows[i - 1].line, rows[i - 1].time), "sort each demonstration's rows by strictly increasing time"));
+                return Err((
+                    rows[i].line,
+                    Some(1),
+                    format!(
+                        "time {} does not increase (row {} has {})",
+                        rows[i].time,
+                        rows[i - 1].line,
+                        rows[i - 1].time
+                    ),
+                    "sort each demonstration's rows by strictly increasing time",
+                ));
             }
             continue;
         }
@@ -239,7 +345,10 @@ fn group(layout: &Layout, rows: Vec<Row>) -> Result<Vec<Loaded>, GroupProblem> {
         if let Some(prev) = out.iter().find(|l| l.recording.id == demo[0].id) {
             return Err((demo[0].line, Some(0), format!("demonstration `{}` continues here after other demonstrations (it started at row {})", demo[0].id, prev.first_row), "keep each demonstration's rows together"));
         }
-        out.push(Loaded { first_row: demo[0].line, recording: demonstration(layout, demo)? });
+        out.push(Loaded {
+            first_row: demo[0].line,
+            recording: demonstration(layout, demo)?,
+        });
         start = i;
     }
     Ok(out)
@@ -248,22 +357,43 @@ fn group(layout: &Layout, rows: Vec<Row>) -> Result<Vec<Loaded>, GroupProblem> {
 fn demonstration(layout: &Layout, demo: &[Row]) -> Result<Recording, GroupProblem> {
     let first = &demo[0];
     if demo.len() < 2 {
-        return Err((first.line, Some(0), format!("demonstration `{}` has only 1 sample", first.id), "give every demonstration at least 2 samples (a start and an end), or remove it"));
+        return Err((
+            first.line,
+            Some(0),
+            format!("demonstration `{}` has only 1 sample", first.id),
+            "give every demonstration at least 2 samples (a start and an end), or remove it",
+        ));
     }
     check_dimensions(layout, demo)?;
     let dim = layout.dims.len();
-    let values = demo.iter().flat_map(|r| r.values.iter().map(|v| v.expect("checked complete"))).collect();
+    let values = demo
+        .iter()
+        .flat_map(|r| r.values.iter().map(|v| v.expect("checked complete")))
+        .collect();
     let truth = match layout.skill {
         Some(col) => Some(segments(demo, col)?),
         None => None,
     };
-    Ok(Recording { id: first.id.clone(), dim, times: demo.iter().map(|r| r.time).collect(), values, truth })
+    Ok(Recording {
+        id: first.id.clone(),
+        dim,
+        times: demo.iter().map(|r| r.time).collect(),
+        values,
+        truth,
+    })
 }
 
 /// A demonstration whose rows all leave the same dimension columns empty was
 /// recorded with fewer dimensions; any other empty cell is a missing value.
 fn check_dimensions(layout: &Layout, demo: &[Row]) -> Result<(), GroupProblem> {
-    let missing = |r: &Row| -> Vec<usize> { r.values.iter().enumerate().filter(|(_, v)| v.is_none()).map(|(k, _)| k).collect() };
+    let missing = |r: &Row| -> Vec<usize> {
+        r.values
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.is_none())
+            .map(|(k, _)| k)
+            .collect()
+    };
     let first = missing(&demo[0]);
     if !first.is_empty() && demo.iter().all(|r| missing(r) == first) {
         let has = layout.dims.len() - first.len();
@@ -273,7 +403,12 @@ fn check_dimensions(layout: &Layout, demo: &[Row]) -> Result<(), GroupProblem> {
     }
     for r in demo {
         if let Some(&k) = missing(r).first() {
-            return Err((r.line, Some(layout.dims[k]), "the value is empty".into(), "fill in every dimension of every sample, or drop the sample"));
+            return Err((
+                r.line,
+                Some(layout.dims[k]),
+                "the value is empty".into(),
+                "fill in every dimension of every sample, or drop the sample",
+            ));
         }
     }
     Ok(())
@@ -283,14 +418,23 @@ fn check_dimensions(layout: &Layout, demo: &[Row]) -> Result<(), GroupProblem> {
 /// without a segment column, the skill id) changes, half way between the two samples.
 fn segments(demo: &[Row], skill_col: usize) -> Result<TimedTruth, GroupProblem> {
     let key = |r: &Row| r.segment.unwrap_or_else(|| r.skill.expect("skill column"));
-    let mut truth = TimedTruth { goals: Vec::new(), boundaries: Vec::new(), skills: vec![demo[0].skill.expect("skill column")] };
+    let mut truth = TimedTruth {
+        goals: Vec::new(),
+        boundaries: Vec::new(),
+        skills: vec![demo[0].skill.expect("skill column")],
+    };
     for w in demo.windows(2) {
         let skill = w[1].skill.expect("skill column");
         if key(&w[1]) != key(&w[0]) {
             truth.boundaries.push(0.5 * (w[0].time + w[1].time));
             truth.skills.push(skill);
         } else if Some(skill) != w[0].skill {
-            return Err((w[1].line, Some(skill_col), format!("skill {skill} changes inside segment {}", key(&w[1])), "give all rows of a segment the same skill id"));
+            return Err((
+                w[1].line,
+                Some(skill_col),
+                format!("skill {skill} changes inside segment {}", key(&w[1])),
+                "give all rows of a segment the same skill id",
+            ));
         }
     }
     Ok(truth)
@@ -300,7 +444,11 @@ fn segments(demo: &[Row], skill_col: usize) -> Result<TimedTruth, GroupProblem> 
 /// have ground truth), values with 6 decimals: the format [`parse_csv`] reads.
 pub fn write_csv(recs: &[Recording], dim_names: &[&str]) -> String {
     let truth = recs.iter().all(|r| r.truth.is_some());
-    let mut s = format!("demo,t,{}{}\n", dim_names.join(","), if truth { ",segment,skill" } else { "" });
+    let mut s = format!(
+        "demo,t,{}{}\n",
+        dim_names.join(","),
+        if truth { ",segment,skill" } else { "" }
+    );
     for r in recs {
         for (j, &t) in r.times.iter().enumerate() {
             s.push_str(&format!("{},{t:.6}", r.id));
@@ -326,7 +474,13 @@ const AUGMENT_TEST: u64 = 33;
 pub fn generate_csv(cfg: &DataConfig, csv: &CsvConfig) -> Result<Dataset, CsvError> {
     let loaded = load_csv(Path::new(&csv.path))?;
     if loaded.len() < 2 {
-        return Err(CsvError { file: csv.path.clone(), row: None, column: None, problem: format!("the file holds {} demonstration(s)", loaded.len()), fix: "give at least 2 demonstrations: one to train on and one to test".into() });
+        return Err(CsvError {
+            file: csv.path.clone(),
+            row: None,
+            column: None,
+            problem: format!("the file holds {} demonstration(s)", loaded.len()),
+            fix: "give at least 2 demonstrations: one to train on and one to test".into(),
+        });
     }
     let mut bases = Vec::with_capacity(loaded.len());
     for l in &loaded {
@@ -335,17 +489,30 @@ pub fn generate_csv(cfg: &DataConfig, csv: &CsvConfig) -> Result<Dataset, CsvErr
             row: Some(l.first_row),
             column: None,
             problem: format!("demonstration `{}`: {p}", l.recording.id),
-            fix: format!("merge or drop its shortest segment, or raise data.steps above {}", cfg.steps),
+            fix: format!(
+                "merge or drop its shortest segment, or raise data.steps above {}",
+                cfg.steps
+            ),
         })?);
     }
     let (train, test) = split(bases, csv.test_fraction, cfg.seed);
     let dim = loaded[0].recording.dim;
     let augmenter = Augmenter::with_max_std(cfg.steps, csv.augmentation_std);
     let prepare = |bases: &[Base], count: Option<usize>, domain: u64| match count {
-        Some(n) => augmented(bases, n, dim, &augmenter, &mut stream_rng(cfg.seed, domain, 0)),
+        Some(n) => augmented(
+            bases,
+            n,
+            dim,
+            &augmenter,
+            &mut stream_rng(cfg.seed, domain, 0),
+        ),
         None => unaugmented(bases),
     };
-    let skills: Vec<usize> = loaded.iter().filter_map(|l| l.recording.truth.as_ref()).flat_map(|t| t.skills.iter().copied()).collect();
+    let skills: Vec<usize> = loaded
+        .iter()
+        .filter_map(|l| l.recording.truth.as_ref())
+        .flat_map(|t| t.skills.iter().copied())
+        .collect();
     let mut task_skills = skills.clone();
     task_skills.sort_unstable();
     task_skills.dedup();

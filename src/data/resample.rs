@@ -49,7 +49,14 @@ pub fn step_of(t: f64, [t0, t1]: [f64; 2], steps: usize) -> usize {
 
 /// Samples the piecewise-linear recording (`times`, `values`) at T evenly spaced
 /// times from t0 to t1 (inside the recorded span) into `out` (T · dim values).
-pub fn resample(times: &[f64], values: &[f64], dim: usize, [t0, t1]: [f64; 2], steps: usize, out: &mut Vec<f64>) {
+pub fn resample(
+    times: &[f64],
+    values: &[f64],
+    dim: usize,
+    [t0, t1]: [f64; 2],
+    steps: usize,
+    out: &mut Vec<f64>,
+) {
     out.clear();
     let mut j = 0;
     for s in 0..steps {
@@ -58,15 +65,26 @@ pub fn resample(times: &[f64], values: &[f64], dim: usize, [t0, t1]: [f64; 2], s
             j += 1;
         }
         let w = ((t - times[j]) / (times[j + 1] - times[j])).clamp(0.0, 1.0);
-        let (a, b) = (&values[j * dim..(j + 1) * dim], &values[(j + 1) * dim..(j + 2) * dim]);
+        let (a, b) = (
+            &values[j * dim..(j + 1) * dim],
+            &values[(j + 1) * dim..(j + 2) * dim],
+        );
         out.extend(a.iter().zip(b).map(|(x, y)| x + (y - x) * w));
     }
 }
 
 /// `truth` of the window [t0, t1] in steps, or why it cannot be: the internal
 /// boundaries must be distinct steps strictly inside (0, T − 1).
-pub fn truth_in_steps(truth: &TimedTruth, window: [f64; 2], steps: usize) -> Result<GroundTruth, String> {
-    let boundaries: Vec<usize> = truth.boundaries.iter().map(|&t| step_of(t, window, steps)).collect();
+pub fn truth_in_steps(
+    truth: &TimedTruth,
+    window: [f64; 2],
+    steps: usize,
+) -> Result<GroundTruth, String> {
+    let boundaries: Vec<usize> = truth
+        .boundaries
+        .iter()
+        .map(|&t| step_of(t, window, steps))
+        .collect();
     let inside = boundaries.iter().all(|&b| b > 0 && b < steps - 1);
     if !inside || boundaries.windows(2).any(|w| w[0] >= w[1]) {
         return Err(format!(
@@ -82,16 +100,29 @@ pub fn truth_in_steps(truth: &TimedTruth, window: [f64; 2], steps: usize) -> Res
 
 /// A whole recording resampled to T steps, with its ground truth in steps.
 pub fn base_of(rec: &Recording, steps: usize) -> Result<Base, String> {
-    let window = [rec.times[0], *rec.times.last().expect("two samples at least")];
+    let window = [
+        rec.times[0],
+        *rec.times.last().expect("two samples at least"),
+    ];
     let mut values = Vec::with_capacity(steps * rec.dim);
     resample(&rec.times, &rec.values, rec.dim, window, steps, &mut values);
-    let truth = rec.truth.as_ref().map(|t| truth_in_steps(t, window, steps)).transpose()?;
+    let truth = rec
+        .truth
+        .as_ref()
+        .map(|t| truth_in_steps(t, window, steps))
+        .transpose()?;
     Ok(Base { values, truth })
 }
 
 /// `count` trajectories, trajectory i being base i mod (number of bases) plus its own
 /// draw of eps; every base is used equally often (± 1).
-pub fn augmented(bases: &[Base], count: usize, dim: usize, augmenter: &Augmenter, rng: &mut Pcg64) -> Vec<Trajectory> {
+pub fn augmented(
+    bases: &[Base],
+    count: usize,
+    dim: usize,
+    augmenter: &Augmenter,
+    rng: &mut Pcg64,
+) -> Vec<Trajectory> {
     let mut buf = Vec::new();
     (0..count)
         .map(|i| {
@@ -140,10 +171,19 @@ mod tests {
 
     #[test]
     fn boundaries_become_steps_or_an_explanation() {
-        let truth = TimedTruth { goals: vec![], boundaries: vec![1.0, 2.0], skills: vec![0, 1, 2] };
+        let truth = TimedTruth {
+            goals: vec![],
+            boundaries: vec![1.0, 2.0],
+            skills: vec![0, 1, 2],
+        };
         let gt = truth_in_steps(&truth, [0.0, 3.0], 301).unwrap();
         assert_eq!(gt.boundaries, vec![100, 200]);
-        let squeezed = TimedTruth { boundaries: vec![1.0, 1.001], ..truth };
-        assert!(truth_in_steps(&squeezed, [0.0, 3.0], 301).unwrap_err().contains("shorter than one step"));
+        let squeezed = TimedTruth {
+            boundaries: vec![1.0, 1.001],
+            ..truth
+        };
+        assert!(truth_in_steps(&squeezed, [0.0, 3.0], 301)
+            .unwrap_err()
+            .contains("shorter than one step"));
     }
 }

@@ -50,7 +50,12 @@ impl TeachingConfig {
     /// The paper's counts with the places at the corners of the square ±1.
     pub fn paper() -> Self {
         Self {
-            goals: vec![vec![-1.0, -1.0], vec![1.0, -1.0], vec![1.0, 1.0], vec![-1.0, 1.0]],
+            goals: vec![
+                vec![-1.0, -1.0],
+                vec![1.0, -1.0],
+                vec![1.0, 1.0],
+                vec![-1.0, 1.0],
+            ],
             boxes: vec![1, 2, 3],
             demonstrations: 223,
             train_per_count: 5_000,
@@ -81,7 +86,13 @@ pub fn generate_teaching(cfg: &DataConfig, teach: &TeachingConfig) -> Dataset {
                 .map(|r| base_of(r, cfg.steps).expect("validated: segments span many steps"))
                 .collect();
             let mut rng = stream_rng(cfg.seed, augment, k as u64);
-            out.extend(augmented(&bases, per_count, teach.goals[0].len(), &augmenter, &mut rng));
+            out.extend(augmented(
+                &bases,
+                per_count,
+                teach.goals[0].len(),
+                &augmenter,
+                &mut rng,
+            ));
         }
         out
     };
@@ -90,8 +101,18 @@ pub fn generate_teaching(cfg: &DataConfig, teach: &TeachingConfig) -> Dataset {
         name: cfg.name.clone(),
         dim: teach.goals[0].len(),
         steps: cfg.steps,
-        train: split(TRAIN_DEMO, teach.demonstrations, AUGMENT_TRAIN, teach.train_per_count),
-        test: split(TEST_DEMO, teach.test_demonstrations, AUGMENT_TEST, teach.test_per_count),
+        train: split(
+            TRAIN_DEMO,
+            teach.demonstrations,
+            AUGMENT_TRAIN,
+            teach.train_per_count,
+        ),
+        test: split(
+            TEST_DEMO,
+            teach.test_demonstrations,
+            AUGMENT_TEST,
+            teach.test_per_count,
+        ),
         goal_positions: teach.goals.clone(),
         true_skills: g * (g - 1),
         task_skills: (0..g * (g - 1)).collect(),
@@ -104,21 +125,42 @@ pub fn demonstrate(teach: &TeachingConfig, i: usize, rng: &mut Pcg64) -> Recordi
     let k = teach.boxes[i % teach.boxes.len()];
     let visits = box_moves(rng, teach.goals.len(), k);
     // Movement 0, 2, 4, ... carries a box; 1, 3, ... reaches for the next one.
-    let slowdown = |m: usize| if m % 2 == 0 { teach.carry_slowdown } else { 1.0 };
-    let p = perform(rng, &teach.human, &teach.goals, &visits, Some(teach.edge_dwell), slowdown);
+    let slowdown = |m: usize| {
+        if m % 2 == 0 {
+            teach.carry_slowdown
+        } else {
+            1.0
+        }
+    };
+    let p = perform(
+        rng,
+        &teach.human,
+        &teach.goals,
+        &visits,
+        Some(teach.edge_dwell),
+        slowdown,
+    );
     let g = teach.goals.len();
     let truth = TimedTruth {
         skills: visits.windows(2).map(|w| skill_id(w[0], w[1], g)).collect(),
         boundaries: p.visit_times[1..visits.len() - 1].to_vec(),
         goals: visits,
     };
-    Recording { id: format!("demo-{i}"), dim: p.dim, times: p.times, values: p.values, truth: Some(truth) }
+    Recording {
+        id: format!("demo-{i}"),
+        dim: p.dim,
+        times: p.times,
+        values: p.values,
+        truth: Some(truth),
+    }
 }
 
 /// The first `n` training demonstrations of data seed 0, as recorded (before
 /// resampling and augmentation): for looking at and for the example CSV file.
 pub fn example_recordings(teach: &TeachingConfig, n: usize) -> Vec<Recording> {
-    (0..n).map(|i| demonstrate(teach, i, &mut stream_rng(0, TRAIN_DEMO, i as u64))).collect()
+    (0..n)
+        .map(|i| demonstrate(teach, i, &mut stream_rng(0, TRAIN_DEMO, i as u64)))
+        .collect()
 }
 
 /// Source, target, source, ... target of `k` boxes among `g` places: each place

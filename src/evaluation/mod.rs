@@ -224,7 +224,10 @@ fn score_against_truth(
         let tol = metrics::default_skill_tolerance(&data.goal_positions);
         let found = metrics::missed_skills(&ends, &data.goal_positions, tol).matched_by;
         // Only the skills the task can produce can be missed (HRI: 5 of the 12 pairs).
-        let missed = data.task_skills.iter().filter(|&&k| found.get(k).is_some_and(Option::is_none));
+        let missed = data
+            .task_skills
+            .iter()
+            .filter(|&&k| found.get(k).is_some_and(Option::is_none));
         m.missed_skills = Some(missed.count());
     }
     let true_seqs: Vec<Vec<usize>> = truths.iter().map(|g| g.skills.clone()).collect();
