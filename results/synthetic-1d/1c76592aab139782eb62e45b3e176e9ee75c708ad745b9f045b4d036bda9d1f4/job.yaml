@@ -67,7 +67,7 @@ config:
       iterations: 1000
 provenance:
   crate_version: "0.1.0"
-  git_commit: eca882b3ad554600f3f61b92e585435019020224
+  git_commit: 8ef671d3efbbd435bc66923302f059a779872930
   rustc: rustc 1.95.0 (59807616e 2026-04-14)
   target: x86_64-unknown-linux-gnu
   cpu_model: Intel(R) Xeon(R) Processor
@@ -201,5 +201,5 @@ provenance:
       rand_distr: 0.4.3+0.6.0
       rand_pcg: 0.10.3+0.3.1
   fingerprint: b41c76d91d951190
-wall_time_s: 2207.766011116
+wall_time_s: 1013.162818028
 resumed: false
