@@ -56,12 +56,7 @@ impl HriConfig {
     /// corners of the square ±1).
     pub fn paper() -> Self {
         Self {
-            goals: vec![
-                vec![-1.0, -1.0],
-                vec![1.0, -1.0],
-                vec![1.0, 1.0],
-                vec![-1.0, 1.0],
-            ],
+            goals: super::human::square_corners(),
             task: vec![0, 1, 2, 1, 3],
             cycles: 8,
             executions: 10,

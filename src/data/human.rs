@@ -17,6 +17,17 @@ use serde::{Deserialize, Serialize};
 
 use super::minjerk;
 
+/// The stand-ins' table layout: goals at the corners of the square ±1 (design
+/// note, item 5), in the order of the task graphs in docs/data.md.
+pub fn square_corners() -> Vec<Vec<f64>> {
+    vec![
+        vec![-1.0, -1.0],
+        vec![1.0, -1.0],
+        vec![1.0, 1.0],
+        vec![-1.0, 1.0],
+    ]
+}
+
 /// Parameters of the simulated person and tracker. Lengths are fractions of d_min
 /// (the smallest distance between goals) or of the movement's own length; times are
 /// seconds.
@@ -334,12 +345,7 @@ mod tests {
     use rand::SeedableRng;
 
     fn square() -> Vec<Vec<f64>> {
-        vec![
-            vec![-1.0, -1.0],
-            vec![1.0, -1.0],
-            vec![1.0, 1.0],
-            vec![-1.0, 1.0],
-        ]
+        square_corners()
     }
 
     #[test]

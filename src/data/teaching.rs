@@ -50,12 +50,7 @@ impl TeachingConfig {
     /// The paper's counts with the places at the corners of the square ±1.
     pub fn paper() -> Self {
         Self {
-            goals: vec![
-                vec![-1.0, -1.0],
-                vec![1.0, -1.0],
-                vec![1.0, 1.0],
-                vec![-1.0, 1.0],
-            ],
+            goals: super::human::square_corners(),
             boxes: vec![1, 2, 3],
             demonstrations: 223,
             train_per_count: 5_000,

@@ -313,7 +313,7 @@ fn pick_restart(
     iterations: u64,
     opts: &RunOptions,
 ) -> Result<State> {
-    let total = setup.cfg.train.iterations + (candidates as u64 - 1) * iterations;
+    let total = setup.cfg.train.iterations + setup.cfg.train.restarts.extra_iterations();
     let mut best: Option<(f64, usize, State)> = None;
     let mut scores = Vec::with_capacity(candidates);
     let mut next = Some(first);
