@@ -12,6 +12,7 @@
 use dfdx::prelude::*;
 use dfdx::tensor::Tape as _;
 
+use super::fastmath::{elu_in_place, tanh_in_place};
 use super::layers::{values, Tape, C2, T2};
 
 /// A row-major operand of [`gemm`], possibly read transposed.
@@ -103,13 +104,6 @@ impl<'a> Dense<'a> {
     fn sizes(&self) -> (usize, usize) {
         *self.w.shape()
     }
-}
-
-/// ELU in place: `x` for x > 0, `exp(x) − 1` otherwise (same expression as [`super::layers::elu`]).
-fn elu_in_place(v: &mut [f32]) {
-    v.iter_mut()
-        .filter(|x| **x <= 0.0)
-        .for_each(|x| *x = x.exp_m1());
 }
 
 /// `g *= elu'(.)` given the ELU output `y`: 1 for y > 0, y + 1 otherwise.
@@ -316,7 +310,7 @@ pub fn rnn_step(xp: &T2, rows: &[usize], h_prev: T2, zd: T2, c: T2, w: &RnnWeigh
             row[j] = ((x[j] + row[j]) + zv[r] * wz[j]) + cv[r] * wc[j];
         }
     }
-    pre.iter_mut().for_each(|v| *v = v.tanh());
+    tanh_in_place(&mut pre);
     let out = xp.device().tensor_from_vec(pre.clone(), (m, hd));
     let ghosts = [
         xp.clone(),
@@ -409,6 +403,10 @@ mod tests {
     /// bit, the same gradients into `inputs` up to the reductions' order.
     fn compare(y: T2, r: T2, inputs: &[&C2]) {
         assert_eq!(y.as_vec(), r.as_vec(), "forward values");
+        compare_gradients(y, r, inputs);
+    }
+
+    fn compare_gradients(y: T2, r: T2, inputs: &[&C2]) {
         let (g, g_ref) = (weighted(y, 99).backward(), weighted(r, 99).backward());
         for (i, t) in inputs.iter().enumerate() {
             let what = format!("gradient of input {i}");
@@ -519,6 +517,9 @@ mod tests {
             + h.retaped::<Tape>().matmul(wh.clone())
             + zd.retaped::<Tape>().matmul(wz.clone())
             + c.retaped::<Tape>().matmul(wc.clone());
-        compare(y, pre.tanh(), &[&xp, &h, &zd, &c, &wh, &wz, &wc]);
+        // dfdx's tanh is libm's; the fused step's (fastmath) is within a few ulp of it.
+        let r = pre.tanh();
+        assert_same(&y.as_vec(), &r.as_vec(), "forward values");
+        compare_gradients(y, r, &[&xp, &h, &zd, &c, &wh, &wz, &wc]);
     }
 }

@@ -38,7 +38,7 @@ pub fn elu(x: T2) -> T2 {
     let y: Vec<f32> = x
         .as_vec()
         .iter()
-        .map(|&v| if v > 0.0 { v } else { v.exp_m1() })
+        .map(|&v| super::fastmath::elu(v))
         .collect();
     let out = x.device().tensor_from_vec(y.clone(), shape);
     let (gx, go) = (x.ghost(), out.ghost());

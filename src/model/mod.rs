@@ -15,6 +15,7 @@
 //!
 //! All N_max iterations run batched over all rows; masks, not loops, pick N.
 
+pub mod fastmath;
 pub mod fused;
 pub mod layers;
 pub mod params;

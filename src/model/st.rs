@@ -61,11 +61,24 @@ fn small<F: Float>(n: usize) -> F {
 
 /// Extract: `out[j, d] = tau(A + j (B - A) / (L - 1))`, positions in steps.
 pub fn extract_forward<F: Float>(tau: &[F], a: F, b: F, dims: Dims, out: &mut [F]) {
-    let Dims { steps, sub, dim } = dims;
+    match dims.dim {
+        1 => extract_forward_d::<F, 1>(tau, a, b, dims, out),
+        2 => extract_forward_d::<F, 2>(tau, a, b, dims, out),
+        3 => extract_forward_d::<F, 3>(tau, a, b, dims, out),
+        _ => extract_forward_d::<F, 0>(tau, a, b, dims, out),
+    }
+}
+
+/// [`extract_forward`] for `D` dimensions (0: any, read from `dims`), so the
+/// dimension loop unrolls (docs/performance.md, change 9).
+fn extract_forward_d<F: Float, const D: usize>(tau: &[F], a: F, b: F, dims: Dims, out: &mut [F]) {
+    let Dims { steps, sub, .. } = dims;
+    let dim = dim_of::<D>(dims.dim);
     let (pa, pb) = to_steps(a, b, steps);
-    let l1 = small::<F>(sub - 1);
+    // One division per call, not per sample (docs/performance.md, change 9).
+    let stride = (pb - pa) / small::<F>(sub - 1);
     for j in 0..sub {
-        let s = pa + (pb - pa) * small::<F>(j) / l1;
+        let s = pa + stride * small::<F>(j);
         let (i, f, _) = lerp_at(s, steps);
         for d in 0..dim {
             out[j * dim + d] = tau[i * dim + d] * (F::one() - f) + tau[(i + 1) * dim + d] * f;
@@ -86,9 +99,11 @@ pub fn extract_backward<F: Float>(
     let (pa, pb) = to_steps(a, b, steps);
     let scale = F::from(steps - 1).unwrap();
     let (mut ga, mut gb) = (F::zero(), F::zero());
+    let stride = (pb - pa) / small::<F>(sub - 1);
     for j in 0..sub {
-        let r = F::from(j).unwrap() / F::from(sub - 1).unwrap();
-        let s = pa + (pb - pa) * r;
+        // The forward pass's sample position; ds/dA = 1 − r, ds/dB = r.
+        let r = small::<F>(j) / small::<F>(sub - 1);
+        let s = pa + stride * small::<F>(j);
         let (i, f, inside) = lerp_at(s, steps);
         let mut g_pos = F::zero();
         for d in 0..dim {
@@ -129,16 +144,17 @@ struct Win<F> {
     du_db: F,
 }
 
-/// The per-call constants of [`window`], computed once instead of at every step.
+/// The per-call constants of [`Frame::at`], computed once instead of at every step.
+/// The divisions by the width are folded into two reciprocals here, so a step
+/// costs multiplications only (docs/performance.md, change 9).
 struct Frame<F> {
     pa: F,
     pb: F,
     edges: Edges,
-    width: F,
-    /// width², the denominator of du/dA and du/dB.
-    width2: F,
-    /// L − 1.
-    l1: F,
+    /// (L − 1) / W: sub-trajectory index per canvas step.
+    u_rate: F,
+    /// −(L − 1) / W², the factor of du/dA and du/dB; see [`Frame::at`].
+    du_rate: F,
     /// The width was raised to [`MIN_WIDTH`].
     floored: bool,
 }
@@ -147,13 +163,13 @@ impl<F: Float> Frame<F> {
     fn new(pa: F, pb: F, edges: Edges, sub: usize) -> Self {
         let min = F::from(MIN_WIDTH).unwrap();
         let width = (pb - pa).max(min);
+        let l1 = small::<F>(sub - 1);
         Self {
             pa,
             pb,
             edges,
-            width,
-            width2: width * width,
-            l1: small(sub - 1),
+            u_rate: l1 / width,
+            du_rate: -l1 / (width * width),
             floored: pb - pa < min,
         }
     }
@@ -161,7 +177,7 @@ impl<F: Float> Frame<F> {
     /// The window at step `t`.
     fn at(&self, t: usize) -> Win<F> {
         let (one, zero, half) = (F::one(), F::zero(), F::from(0.5).unwrap());
-        let Self { pa, pb, l1, .. } = *self;
+        let Self { pa, pb, .. } = *self;
         let tf = small::<F>(t);
         let ramp = |x: F| -> (F, F) {
             if x <= zero {
@@ -182,15 +198,13 @@ impl<F: Float> Frame<F> {
         } else {
             ramp(pb - tf + half)
         };
-        let u = (tf - pa) / self.width * l1;
-        // du/dA = -(L-1)(B - t)/W^2, du/dB = -(L-1)(t - A)/W^2 (zero when the width is floored).
+        let u = (tf - pa) * self.u_rate;
+        // du/dA = -(L-1)(B - t)/W^2, du/dB = -(L-1)(t - A)/W^2; with the width
+        // floored, W no longer depends on B: du/dA = -(L-1)/W, du/dB = 0.
         let (du_da, du_db) = if self.floored {
-            (-l1 / self.width, zero)
+            (-self.u_rate, zero)
         } else {
-            (
-                -(l1 * (pb - tf)) / self.width2,
-                -(l1 * (tf - pa)) / self.width2,
-            )
+            (self.du_rate * (pb - tf), self.du_rate * (tf - pa))
         };
         Win {
             w: lo * up,
@@ -252,7 +266,33 @@ fn insert_scaled<F: Float>(
     scale: F,
     canvas: &mut [F],
 ) {
-    let Dims { steps, sub, dim } = dims;
+    let args = (x_hat, a, b, edges, dims, scale);
+    match dims.dim {
+        1 => insert_scaled_d::<F, 1>(args, canvas),
+        2 => insert_scaled_d::<F, 2>(args, canvas),
+        3 => insert_scaled_d::<F, 3>(args, canvas),
+        _ => insert_scaled_d::<F, 0>(args, canvas),
+    }
+}
+
+/// The dimension loop's bound: `D` when the caller fixed it (so the loop unrolls), else `dim`.
+#[inline(always)]
+fn dim_of<const D: usize>(dim: usize) -> usize {
+    debug_assert!(D == 0 || D == dim);
+    if D == 0 {
+        dim
+    } else {
+        D
+    }
+}
+
+/// [`insert_scaled`] for `D` dimensions (0: any, read from `dims`).
+fn insert_scaled_d<F: Float, const D: usize>(
+    (x_hat, a, b, edges, dims, scale): (&[F], F, F, Edges, Dims, F),
+    canvas: &mut [F],
+) {
+    let Dims { steps, sub, .. } = dims;
+    let dim = dim_of::<D>(dims.dim);
     let (pa, pb) = to_steps(a, b, steps);
     let frame = Frame::new(pa, pb, edges, sub);
     for t in span(pa, pb, edges, steps) {
@@ -278,7 +318,24 @@ pub fn insert_backward<F: Float>(
     g_canvas: &[F],
     g_x_hat: &mut [F],
 ) -> (F, F) {
-    let Dims { steps, sub, dim } = dims;
+    let args = (x_hat, a, b, edges, dims, g_canvas);
+    match dims.dim {
+        1 => backward_with(args, Held::<F, 1>::new(g_x_hat)),
+        2 => backward_with(args, Held::<F, 2>::new(g_x_hat)),
+        3 => backward_with(args, Held::<F, 3>::new(g_x_hat)),
+        dim => backward_with(args, Direct { dst: g_x_hat, dim }),
+    }
+}
+
+type BackwardArgs<'a, F> = (&'a [F], F, F, Edges, Dims, &'a [F]);
+
+/// The body of [`insert_backward`], with `g_x_hat` behind an accumulator.
+fn backward_with<F: Float, A: Accumulator<F>>(
+    (x_hat, a, b, edges, dims, g_canvas): BackwardArgs<F>,
+    mut acc: A,
+) -> (F, F) {
+    let Dims { steps, sub, .. } = dims;
+    let dim = if A::DIM == 0 { dims.dim } else { A::DIM };
     let (pa, pb) = to_steps(a, b, steps);
     let scale = small::<F>(steps - 1);
     let (mut ga, mut gb) = (F::zero(), F::zero());
@@ -289,12 +346,12 @@ pub fn insert_backward<F: Float>(
             continue;
         }
         let (j, f, inside) = lerp_at(win.u, sub);
+        acc.select(j);
         let (mut g_w, mut g_u) = (F::zero(), F::zero());
         for d in 0..dim {
             let g = g_canvas[t * dim + d];
             let (x0, x1) = (x_hat[j * dim + d], x_hat[(j + 1) * dim + d]);
-            g_x_hat[j * dim + d] = g_x_hat[j * dim + d] + g * win.w * (F::one() - f);
-            g_x_hat[(j + 1) * dim + d] = g_x_hat[(j + 1) * dim + d] + g * win.w * f;
+            acc.add(j, d, g * win.w * (F::one() - f), g * win.w * f);
             g_w = g_w + g * (x0 * (F::one() - f) + x1 * f);
             g_u = g_u + g * win.w * (x1 - x0);
         }
@@ -304,7 +361,104 @@ pub fn insert_backward<F: Float>(
         ga = ga + (g_w * win.dw_da + g_u * win.du_da) * scale;
         gb = gb + (g_w * win.dw_db + g_u * win.du_db) * scale;
     }
+    acc.flush();
     (ga, gb)
+}
+
+/// Where [`backward_with`] adds the gradients of sub-trajectory samples `j`, `j + 1`.
+trait Accumulator<F> {
+    /// The dimension it is made for; 0 for any.
+    const DIM: usize;
+    /// The next additions go to rows `j` and `j + 1`.
+    fn select(&mut self, j: usize);
+    /// Adds `lo` to row j and `hi` to row j + 1 (the rows last selected), dimension `d`.
+    fn add(&mut self, j: usize, d: usize, lo: F, hi: F);
+    /// Writes back whatever is held.
+    fn flush(&mut self);
+}
+
+/// Adds straight into memory (any dimension).
+struct Direct<'a, F> {
+    dst: &'a mut [F],
+    dim: usize,
+}
+
+impl<F: Float> Accumulator<F> for Direct<'_, F> {
+    const DIM: usize = 0;
+    fn select(&mut self, _j: usize) {}
+
+    fn add(&mut self, j: usize, d: usize, lo: F, hi: F) {
+        let dim = self.dim;
+        self.dst[j * dim + d] = self.dst[j * dim + d] + lo;
+        self.dst[(j + 1) * dim + d] = self.dst[(j + 1) * dim + d] + hi;
+    }
+
+    fn flush(&mut self) {}
+}
+
+/// Holds rows `j` and `j + 1` (of `D` values each) in locals while consecutive
+/// canvas steps hit the same pair, so the accumulation is not a chain of stores
+/// and reloads. Every entry receives the same additions in the same order as in
+/// memory, so the sums are bit-identical (docs/performance.md, change 9).
+struct Held<'a, F, const D: usize> {
+    dst: &'a mut [F],
+    /// The row pair held; `usize::MAX` for none.
+    j: usize,
+    lo: [F; D],
+    hi: [F; D],
+}
+
+impl<'a, F: Float, const D: usize> Held<'a, F, D> {
+    fn new(dst: &'a mut [F]) -> Self {
+        Self {
+            dst,
+            j: usize::MAX,
+            lo: [F::zero(); D],
+            hi: [F::zero(); D],
+        }
+    }
+
+    fn row(&self, j: usize) -> [F; D] {
+        std::array::from_fn(|d| self.dst[j * D + d])
+    }
+
+    fn store(&mut self, j: usize, v: [F; D]) {
+        self.dst[j * D..(j + 1) * D].copy_from_slice(&v);
+    }
+}
+
+impl<F: Float, const D: usize> Accumulator<F> for Held<'_, F, D> {
+    const DIM: usize = D;
+    #[inline(always)]
+    fn select(&mut self, j: usize) {
+        if j == self.j {
+            return;
+        }
+        if self.j != usize::MAX && self.j + 1 == j {
+            // Moving on by one: the new row j is the old row j + 1, still in hand.
+            self.store(self.j, self.lo);
+            self.lo = self.hi;
+        } else {
+            self.flush();
+            self.lo = self.row(j);
+        }
+        self.hi = self.row(j + 1);
+        self.j = j;
+    }
+
+    #[inline(always)]
+    fn add(&mut self, _j: usize, d: usize, lo: F, hi: F) {
+        self.lo[d] = self.lo[d] + lo;
+        self.hi[d] = self.hi[d] + hi;
+    }
+
+    fn flush(&mut self) {
+        if self.j != usize::MAX {
+            self.store(self.j, self.lo);
+            self.store(self.j + 1, self.hi);
+            self.j = usize::MAX;
+        }
+    }
 }
 
 type T2<T> = Tensor<(usize, usize), f32, Cpu, T>;
@@ -548,6 +702,39 @@ mod tests {
                     loss(&t, a, b)
                 };
                 assert_close(g_tau[i], fd(&f, tau[i]), "extract d/dtau");
+            }
+        }
+    }
+
+    /// The specialised kernels (dimension fixed at compile time, gradient rows held in
+    /// locals) against the general ones (extract and insert) (any dimension, straight into memory): equal
+    /// to the bit in f32, for 1 to 3 dimensions and every edge mode.
+    #[test]
+    fn specialised_insert_kernels_equal_the_general_ones_bit_for_bit() {
+        let f32s = |n: usize, seed: u64| -> Vec<f32> {
+            random(n, seed).into_iter().map(|v| v as f32).collect()
+        };
+        for dim in 1..=3 {
+            let dims = Dims { steps: 57, sub: 9, dim };
+            let (x_hat, g_out) = (f32s(9 * dim, 5), f32s(57 * dim, 6));
+            let modes = [(false, false), (true, false), (false, true), (true, true)];
+            for (open_start, open_end) in modes {
+                let edges = Edges { open_start, open_end };
+                for &(a, b) in &[(0.1f32, 0.45f32), (0.3, 0.31), (0.0, 1.0), (0.6, 0.6)] {
+                    let (mut fast, mut general) = (vec![0.5f32; 57 * dim], vec![0.5f32; 57 * dim]);
+                    insert_scaled(&x_hat, a, b, edges, dims, 0.7, &mut fast);
+                    insert_scaled_d::<f32, 0>((&x_hat, a, b, edges, dims, 0.7), &mut general);
+                    assert_eq!(fast, general, "insert, dim {dim}, window ({a}, {b})");
+                    let (mut gf, mut gg) = (vec![0.25f32; 9 * dim], vec![0.25f32; 9 * dim]);
+                    let rf = insert_backward(&x_hat, a, b, edges, dims, &g_out, &mut gf);
+                    let args = (&x_hat[..], a, b, edges, dims, &g_out[..]);
+                    let rg = backward_with(args, Direct { dst: &mut gg, dim });
+                    assert_eq!((rf, gf), (rg, gg), "insert backward, dim {dim}, ({a}, {b})");
+                    let (mut ef, mut eg) = (vec![0f32; 9 * dim], vec![0f32; 9 * dim]);
+                    extract_forward(&g_out, a, b, dims, &mut ef);
+                    extract_forward_d::<f32, 0>(&g_out, a, b, dims, &mut eg);
+                    assert_eq!(ef, eg, "extract, dim {dim}, window ({a}, {b})");
+                }
             }
         }
     }
