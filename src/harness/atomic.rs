@@ -72,14 +72,17 @@ pub fn publish_dir(src: &Path, dst: &Path) -> io::Result<()> {
     sync_parent(dst)
 }
 
-/// Copies the files of `src` (one level, as a job folder has) into a new folder `dst`.
+/// Copies the files of `src` and its subfolders (a job folder's `phase-<k>/`) into a new folder `dst`.
 pub fn copy_dir(src: &Path, dst: &Path) -> io::Result<()> {
     fs::create_dir_all(dst)?;
     for entry in fs::read_dir(src)? {
         let entry = entry?;
-        if entry.file_type()?.is_file() {
-            fs::copy(entry.path(), dst.join(entry.file_name()))?;
-            File::open(dst.join(entry.file_name()))?.sync_all()?;
+        let to = dst.join(entry.file_name());
+        if entry.file_type()?.is_dir() {
+            copy_dir(&entry.path(), &to)?;
+        } else if entry.file_type()?.is_file() {
+            fs::copy(entry.path(), &to)?;
+            File::open(&to)?.sync_all()?;
         }
     }
     sync_dir(dst)
@@ -88,6 +91,19 @@ pub fn copy_dir(src: &Path, dst: &Path) -> io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn copy_dir_copies_subfolders() {
+        let dir = tempfile::tempdir().unwrap();
+        let src = dir.path().join("job");
+        fs::create_dir_all(src.join("phase-1")).unwrap();
+        fs::write(src.join("curve.csv"), "a\n").unwrap();
+        fs::write(src.join("phase-1/library.csv"), "b\n").unwrap();
+        copy_dir(&src, &dir.path().join("copy")).unwrap();
+        assert_eq!(fs::read(dir.path().join("copy/curve.csv")).unwrap(), b"a\n");
+        let nested = fs::read(dir.path().join("copy/phase-1/library.csv")).unwrap();
+        assert_eq!(nested, b"b\n");
+    }
 
     #[test]
     fn an_atomic_write_replaces_the_file_and_leaves_no_temporary() {

@@ -98,12 +98,12 @@ pub fn record_as(results: &Path, lock: &Path, files: &[(PathBuf, PathBuf)]) -> i
     write_atomic(&results.join(SUMS_FILE), text.as_bytes())
 }
 
-/// The CSV and JSON files of a folder, one level deep, sorted.
+/// The CSV and JSON files of a job folder and its subfolders (a continuous-learning
+/// run's `phase-<k>/`), sorted.
 pub fn covered_files(dir: &Path) -> io::Result<Vec<PathBuf>> {
-    let mut files: Vec<PathBuf> = fs::read_dir(dir)?
-        .map(|e| e.map(|e| e.path()))
-        .collect::<io::Result<_>>()?;
-    files.retain(|p| p.is_file() && covered(p));
+    fs::metadata(dir)?;
+    let mut files = Vec::new();
+    walk(dir, &mut files)?;
     files.sort();
     Ok(files)
 }
@@ -188,6 +188,27 @@ mod tests {
         fs::write(results.join("smoke/abc/job.yaml"), "id: abc\n").unwrap();
         let lock = dir.path().join("scratch/sums.lock");
         (dir, results, lock)
+    }
+
+    /// A continuous-learning job keeps per-phase snapshots in subfolders: they are
+    /// covered, hashed under their relative path, and verified like the rest.
+    #[test]
+    fn files_in_a_job_subfolder_are_covered_and_verified() {
+        let (_d, results, lock) = setup();
+        let phase = results.join("smoke/abc/phase-0");
+        fs::create_dir_all(&phase).unwrap();
+        fs::write(phase.join("library.csv"), "skill,step\n0,0\n").unwrap();
+        let files = covered_files(&results.join("smoke/abc")).unwrap();
+        assert!(files.contains(&phase.join("library.csv")), "{files:?}");
+        record(&results, &lock, &files).unwrap();
+        let sums = read_sums(&results).unwrap();
+        assert!(sums.contains_key("smoke/abc/phase-0/library.csv"), "{sums:?}");
+        assert!(verify(&results).unwrap().passed());
+        fs::write(phase.join("library.csv"), "skill,step\n0,1\n").unwrap();
+        assert_eq!(
+            verify(&results).unwrap().changed,
+            ["smoke/abc/phase-0/library.csv"]
+        );
     }
 
     #[test]

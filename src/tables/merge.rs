@@ -91,12 +91,12 @@ fn check_against(
 
 fn differs(a: &Path, b: &Path) -> anyhow::Result<bool> {
     let (fa, fb) = (hashes::covered_files(a)?, hashes::covered_files(b)?);
-    let names = |v: &[PathBuf]| {
+    let names = |v: &[PathBuf], root: &Path| {
         v.iter()
-            .map(|p| p.file_name().map(|n| n.to_os_string()))
+            .map(|p| p.strip_prefix(root).map(Path::to_path_buf).ok())
             .collect::<Vec<_>>()
     };
-    if names(&fa) != names(&fb) {
+    if names(&fa, a) != names(&fb, b) {
         return Ok(true);
     }
     for (x, y) in fa.iter().zip(&fb) {
