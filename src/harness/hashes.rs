@@ -202,7 +202,10 @@ mod tests {
         assert!(files.contains(&phase.join("library.csv")), "{files:?}");
         record(&results, &lock, &files).unwrap();
         let sums = read_sums(&results).unwrap();
-        assert!(sums.contains_key("smoke/abc/phase-0/library.csv"), "{sums:?}");
+        assert!(
+            sums.contains_key("smoke/abc/phase-0/library.csv"),
+            "{sums:?}"
+        );
         assert!(verify(&results).unwrap().passed());
         fs::write(phase.join("library.csv"), "skill,step\n0,1\n").unwrap();
         assert_eq!(

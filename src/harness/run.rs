@@ -261,7 +261,12 @@ fn execute(
     // (rerun fixes them), never a finished job that SHA256SUMS does not cover.
     let files: Vec<(PathBuf, PathBuf)> = hashes::covered_files(&out)?
         .into_iter()
-        .map(|f| (done.join(f.strip_prefix(&out).expect("a file under out")), f))
+        .map(|f| {
+            (
+                done.join(f.strip_prefix(&out).expect("a file under out")),
+                f,
+            )
+        })
         .collect();
     hashes::record_as(&layout.results, &layout.sums_lock(), &files)
         .context("updating SHA256SUMS")?;

@@ -28,11 +28,11 @@ fn expm1_nonpos(x: f32) -> f32 {
     const LN2_HI: f32 = 0.693_359_4;
     const LN2_LO: f32 = -2.121_944_4e-4;
     let r = (x - n * LN2_HI) - n * LN2_LO;
-    let p = r
-        + r * r
-            * (0.5
-                + r * (1.0 / 6.0
-                    + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r / 5040.0)))));
+    let p = r + r
+        * r
+        * (0.5
+            + r * (1.0 / 6.0
+                + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r / 5040.0)))));
     let scale = f32::from_bits(((n_int + 127) << 23) as u32);
     scale * p + (scale - 1.0)
 }
@@ -91,7 +91,11 @@ mod tests {
         let worst = grid(-30.0, 30.0)
             .into_iter()
             .map(|x| {
-                let exact = if x > 0.0 { f64::from(x) } else { f64::from(x).exp_m1() };
+                let exact = if x > 0.0 {
+                    f64::from(x)
+                } else {
+                    f64::from(x).exp_m1()
+                };
                 (ulps(elu(x), exact), x)
             })
             .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });

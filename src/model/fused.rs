@@ -367,6 +367,52 @@ pub fn rnn_step(xp: &T2, rows: &[usize], h_prev: T2, zd: T2, c: T2, w: &RnnWeigh
     out.put_tape(tape)
 }
 
+/// The VAE reconstruction term `−½ Σ_j (x̂ − τ̄)² / σ²` per row (Eq. 3, the
+/// library's likelihood) as one op, in place of the four dfdx ops of
+/// [`crate::objective::gaussian_log_lik`] (sub, square, scale, sum) with their
+/// (M, L·D) intermediates and zeroed gradients (docs/performance.md, change 10).
+/// Forward and backward repeat those ops' arithmetic step by step, so values and
+/// gradients are the same to the bit (test `fused_vae_term_equals_the_dfdx_ops`).
+pub fn vae_log_lik(x_hat: T2, target: &C2, sigma: f64) -> Tensor<(usize,), f32, Cpu, Tape> {
+    let (m, cols) = *x_hat.shape();
+    let (x_hat, tape) = x_hat.split_tape();
+    let (xv, tv) = (values(&x_hat), values(target));
+    let c = (-0.5 / (sigma * sigma)) as f32;
+    let ll: Vec<f32> = xv
+        .chunks_exact(cols)
+        .zip(tv.chunks_exact(cols))
+        .map(|(x, t)| {
+            x.iter().zip(t).fold(0.0f32, |acc, (&x, &t)| {
+                let d = x - t;
+                acc + (d * d) * c
+            })
+        })
+        .collect();
+    let out = x_hat.device().tensor_from_vec(ll, (m,));
+    let (gx, go) = (x_hat.clone(), out.clone());
+    let mut tape = tape;
+    tape.add_backward_op(move |grads| {
+        let g_row = grads.get_or_alloc_mut(&go)?.to_vec();
+        let g_x = grads.get_or_alloc_mut(&gx)?;
+        for (r, g) in g_row.iter().enumerate() {
+            let span = r * cols..(r + 1) * cols;
+            for ((gi, &x), &t) in g_x[span.clone()]
+                .iter_mut()
+                .zip(&xv[span.clone()])
+                .zip(&tv[span])
+            {
+                // Each `0.0 +` is the zeroed gradient of an intermediate dfdx would have allocated.
+                let g_scaled = 0.0 + *g;
+                let g_sq = 0.0 + c * g_scaled;
+                let d = x - t;
+                *gi += 0.0 + (d + d) * g_sq;
+            }
+        }
+        Ok(())
+    });
+    out.put_tape(tape)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -484,6 +530,30 @@ mod tests {
         // Without a previous skill (first iteration) the skip weight is left out.
         let y0 = mlp(x.retaped(), None, &layers, false);
         compare(y0, reference(false), &w[..4].iter().collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn fused_vae_term_equals_the_dfdx_ops() {
+        let dev = Cpu::default();
+        let (m, cols) = (6, 11);
+        let x = random(&dev, (m, cols), 30);
+        let t = random(&dev, (m, cols), 31);
+        let up = random(&dev, (m, 1), 32).reshape_like(&(m,));
+        // An earlier gradient in x̂ (the canvas term's), so accumulation is tested too.
+        let prior = random(&dev, (m, cols), 33);
+        let run = |fused: bool| {
+            let xt = x.retaped::<Tape>();
+            let ll = match fused {
+                true => vae_log_lik(xt.retaped(), &t, 0.37),
+                false => crate::objective::gaussian_log_lik(xt.retaped(), &t, 0.37),
+            };
+            let vals = ll.as_vec();
+            let loss = (ll * up.clone()).sum() + (xt * prior.clone()).sum();
+            (vals, loss.backward().get(&x).as_vec())
+        };
+        let (fused, reference) = (run(true), run(false));
+        assert_eq!(fused.0, reference.0, "values");
+        assert_eq!(fused.1, reference.1, "gradient of x_hat");
     }
 
     #[test]

@@ -28,8 +28,8 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::config::ModelConfig;
-use crate::objective::{gaussian_log_lik, kl_normal};
-use fused::{mlp, rnn_step, Dense, RnnWeights};
+use crate::objective::kl_normal;
+use fused::{mlp, rnn_step, vae_log_lik, Dense, RnnWeights};
 use layers::{affine, values, C2, T2};
 pub use params::{AdamW, ParamStore};
 use st::{Dims, Edges};
@@ -342,7 +342,7 @@ impl Skid {
 
             let x_hat = self.decode(w, &zs);
             rec_vae = rec_vae
-                + gaussian_log_lik(
+                + vae_log_lik(
                     x_hat.retaped::<layers::Tape>(),
                     &tau_bar_t,
                     priors.vae_sigma,

@@ -715,11 +715,18 @@ mod tests {
             random(n, seed).into_iter().map(|v| v as f32).collect()
         };
         for dim in 1..=3 {
-            let dims = Dims { steps: 57, sub: 9, dim };
+            let dims = Dims {
+                steps: 57,
+                sub: 9,
+                dim,
+            };
             let (x_hat, g_out) = (f32s(9 * dim, 5), f32s(57 * dim, 6));
             let modes = [(false, false), (true, false), (false, true), (true, true)];
             for (open_start, open_end) in modes {
-                let edges = Edges { open_start, open_end };
+                let edges = Edges {
+                    open_start,
+                    open_end,
+                };
                 for &(a, b) in &[(0.1f32, 0.45f32), (0.3, 0.31), (0.0, 1.0), (0.6, 0.6)] {
                     let (mut fast, mut general) = (vec![0.5f32; 57 * dim], vec![0.5f32; 57 * dim]);
                     insert_scaled(&x_hat, a, b, edges, dims, 0.7, &mut fast);
