@@ -86,24 +86,27 @@ impl SpecResults {
         self.runs.height()
     }
 
-    /// The iterations each run trained (`final.iteration`), as "200" or "150–200".
-    pub fn iterations(&self) -> String {
-        let its = f64s(&self.runs, "final.iteration").unwrap_or_default();
-        match super::style::extent(its) {
-            Some((lo, hi)) if lo == hi => format!("{hi:.0}"),
-            Some((lo, hi)) => format!("{lo:.0}–{hi:.0}"),
-            None => "?".into(),
-        }
-    }
-
-    /// "3 runs × 200 iterations", the profile every caption line names.
+    /// "quick profile: 3 seeds × 200 iterations", or "paper scale: …" at the paper's
+    /// 30,000 iterations: the profile every caption line names, so that no one takes
+    /// a quick profile for the paper's runs.
     pub fn profile(&self) -> String {
         let n = self.n_runs();
-        format!(
-            "{n} run{} × {} iterations",
-            if n == 1 { "" } else { "s" },
-            self.iterations()
-        )
+        let its = f64s(&self.runs, "final.iteration").unwrap_or_default();
+        let (range, paper) = match super::style::extent(its) {
+            Some((lo, hi)) if lo == hi => (thousands(hi as u64), lo >= PAPER_ITERATIONS),
+            Some((lo, hi)) => (
+                format!("{}–{}", thousands(lo as u64), thousands(hi as u64)),
+                lo >= PAPER_ITERATIONS,
+            ),
+            None => ("?".into(), false),
+        };
+        let scale = if paper {
+            "paper scale"
+        } else {
+            "quick profile"
+        };
+        let plural = if n == 1 { "" } else { "s" };
+        format!("{scale}: {n} seed{plural} × {range} iterations")
     }
 
     /// A run column as floats (nulls as NaN), one value per run.
@@ -476,6 +479,22 @@ fn conditioning(df: &DataFrame) -> PolarsResult<Conditioning> {
     Ok(c)
 }
 
+/// The iterations of the paper's runs (Table I).
+const PAPER_ITERATIONS: f64 = 30_000.0;
+
+/// 30000 → "30,000".
+fn thousands(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -564,7 +583,7 @@ mod tests {
         let r = SpecResults::load(tmp.path(), "sweep").unwrap().unwrap();
         assert_eq!(
             (r.n_runs(), r.profile()),
-            (3, "3 runs × 200 iterations".to_string())
+            (3, "quick profile: 3 seeds × 200 iterations".to_string())
         );
         assert_eq!(r.best_job().unwrap(), "c");
         assert_eq!(r.sweep_values("model.skills").unwrap(), [4, 6]);

@@ -378,7 +378,7 @@ impl Row {
         Ok(rows)
     }
 
-    /// "synthetic-1d: 3 runs × 200 iterations" or "… not yet run". The data set
+    /// "synthetic-1d: quick profile: 3 seeds × 200 iterations" or "… not yet run". The data set
     /// is named when it is not the spec's name, and stand-in data are labelled.
     pub(crate) fn profile(&self) -> String {
         let Some((r, _)) = &self.data else {
