@@ -7,11 +7,12 @@ use std::time::Instant;
 
 use anyhow::{bail, Context};
 
+use super::slurm;
 use crate::harness::executor::Trainer;
 use crate::harness::rerun::{rerun, Tolerances, Verdict};
 use crate::harness::{
-    hashes, load_plan, progress::label, run::run_plan, Layout, PlanOptions, SeedRange, Settings,
-    Shard,
+    hashes, load_plan, progress::label, run::run_plan, Layout, Plan, PlanOptions, SeedRange,
+    Settings, Shard,
 };
 use crate::tables;
 
@@ -23,6 +24,10 @@ pub enum HarnessCommand {
     Collect(CollectArgs),
     /// Check results/SHA256SUMS, or rerun stored jobs and compare (--rerun SPEC).
     Verify(VerifyArgs),
+    /// Plan a spec's unfinished jobs as Slurm job arrays and print the sbatch commands.
+    Slurm(SlurmArgs),
+    /// Run the job on line I of a `skid slurm` manifest (what each array task runs).
+    RunOne(RunOneArgs),
 }
 
 /// Which jobs of a spec, as `skid run`, `collect` and `verify --rerun` share them.
@@ -66,6 +71,46 @@ pub struct RunArgs {
 }
 
 #[derive(clap::Args, Debug)]
+pub struct SlurmArgs {
+    /// The experiment spec, e.g. experiments/smoke.yaml.
+    pub spec: PathBuf,
+    #[command(flatten)]
+    pub select: Selection,
+    /// At most P tasks of an array run at once (`--array=...%P`) [default: no limit].
+    #[arg(long, value_name = "P", value_parser = clap::value_parser!(u64).range(1..))]
+    pub array_parallelism: Option<u64>,
+    /// The Slurm partition (`#SBATCH --partition`) [default: the cluster's default].
+    #[arg(long, value_name = "NAME")]
+    pub partition: Option<String>,
+    /// Time limit per task, in Slurm's format (`#SBATCH --time`, e.g. 2:00:00).
+    #[arg(long, value_name = "TIME")]
+    pub time: Option<String>,
+    /// CPUs per task; each job trains on one thread.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    pub cpus_per_task: u64,
+    /// Tasks per array [default: MaxArraySize from `scontrol show config`, else 1001].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_array_size: Option<u64>,
+    /// Iterations between checkpoints.
+    #[arg(long, value_name = "N", default_value_t = 2000)]
+    pub checkpoint_every: u64,
+    /// The skid binary the tasks run; every node must reach it [default: this one].
+    #[arg(long, value_name = "PATH")]
+    pub skid: Option<PathBuf>,
+    #[command(flatten)]
+    pub place: Place,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct RunOneArgs {
+    /// The manifest written by `skid slurm`.
+    pub manifest: PathBuf,
+    /// The job's line among the manifest's job ids, from 0 (the array task's index).
+    #[arg(long, value_name = "I")]
+    pub index: usize,
+}
+
+#[derive(clap::Args, Debug)]
 pub struct CollectArgs {
     pub spec: PathBuf,
     #[command(flatten)]
@@ -106,10 +151,12 @@ pub fn run(cmd: HarnessCommand) -> anyhow::Result<()> {
             Some(spec) => verify_rerun(spec, &a),
             None => verify(&a.place.results),
         },
+        HarnessCommand::Slurm(a) => slurm::plan(&a),
+        HarnessCommand::RunOne(a) => slurm::run_one(&a),
     }
 }
 
-fn layout(place: &Place) -> Layout {
+pub(super) fn layout(place: &Place) -> Layout {
     Layout::new(&place.results, place.scratch.as_deref())
 }
 
@@ -121,7 +168,7 @@ fn settings(jobs: Option<u64>) -> Settings {
     }
 }
 
-fn plan_options(select: &Selection, shard: Option<Shard>) -> PlanOptions {
+pub(super) fn plan_options(select: &Selection, shard: Option<Shard>) -> PlanOptions {
     PlanOptions {
         seeds: select.seeds,
         iterations: select.iterations,
@@ -141,15 +188,19 @@ fn run_spec(a: &RunArgs) -> anyhow::Result<()> {
         settings.threads,
         layout.spec_dir(&plan.spec).display()
     );
+    run_and_report(&plan, &layout, a.checkpoint_every, &settings)
+}
+
+/// Runs a plan's jobs, prints what happened, and fails if any job failed.
+/// `skid run` and `skid run-one` share it.
+pub(super) fn run_and_report(
+    plan: &Plan,
+    layout: &Layout,
+    checkpoint_every: u64,
+    settings: &Settings,
+) -> anyhow::Result<()> {
     let start = Instant::now();
-    let report = run_plan(
-        &plan,
-        &layout,
-        &Trainer {
-            checkpoint_every: a.checkpoint_every,
-        },
-        &settings,
-    )?;
+    let report = run_plan(plan, layout, &Trainer { checkpoint_every }, settings)?;
     eprintln!(
         "{}: {} ran, {} already done, {} failed in {:.1} s",
         plan.spec,
@@ -205,7 +256,7 @@ fn collect(a: &CollectArgs) -> anyhow::Result<()> {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    Ok(())
+    slurm::report_missing(&plan, &layout)
 }
 
 fn verify(results: &Path) -> anyhow::Result<()> {

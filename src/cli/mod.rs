@@ -2,6 +2,7 @@
 mod bench;
 mod figure;
 pub mod harness;
+mod slurm;
 mod train;
 
 use clap::Parser;

@@ -5,7 +5,8 @@
 //! Stages, one module each: [`node`] and [`spec`] parse a spec, [`plan`]
 //! expands it into jobs, [`run`] executes them through an [`executor::Executor`]
 //! with [`lock`]s and [`atomic`] writes, [`record`] writes `job.yaml`,
-//! [`hashes`] keeps `SHA256SUMS`, and [`rerun`] reproduces stored jobs.
+//! [`hashes`] keeps `SHA256SUMS`, [`rerun`] reproduces stored jobs, and
+//! [`slurm`] plans a spec's jobs as Slurm job arrays.
 //! `docs/harness.md` describes the spec format and the results layout.
 pub mod atomic;
 pub mod executor;
@@ -17,6 +18,7 @@ pub mod progress;
 pub mod record;
 pub mod rerun;
 pub mod run;
+pub mod slurm;
 pub mod spec;
 
 pub use plan::{Job, Plan, PlanOptions, SeedRange, Shard};

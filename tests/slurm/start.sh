@@ -43,6 +43,8 @@ SlurmctldPort=$port
 SlurmdPort=$((port + 1))
 AuthType=auth/none
 CredType=cred/none
+# A requeued task waits cred_expire seconds before it starts again (default 120).
+AuthInfo=cred_expire=5
 SlurmUser=root
 SlurmdUser=root
 StateSaveLocation=$dir/state
@@ -74,8 +76,8 @@ for d in slurmctld slurmd; do
     fail "$d already runs from $dir (pid $(cat "$dir/$d.pid")); stop it with tests/slurm/stop.sh $dir"
   fi
 done
-# -i: ignore state left by an earlier cluster in DIR; -D: stay in the foreground so $! is the daemon.
-slurmctld -D -i -f "$dir/slurm.conf" >"$dir/log/slurmctld.out" 2>&1 &
+# -c: clear any state an earlier cluster left in DIR; -D: stay in the foreground so $! is the daemon.
+slurmctld -D -c -f "$dir/slurm.conf" >"$dir/log/slurmctld.out" 2>&1 &
 echo $! >"$dir/slurmctld.pid"
 slurmd -D -f "$dir/slurm.conf" -N "$host" >"$dir/log/slurmd.out" 2>&1 &
 echo $! >"$dir/slurmd.pid"
