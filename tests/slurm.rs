@@ -14,11 +14,28 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
+/// Prints past the test harness's capture (it captures `print!`, not the
+/// stderr handle), so `make test` shows the Slurm lines and a SKIPPED reason.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), "slurm test: {}", format!($($t)*));
+    }};
+}
+
 const SKID: &str = env!("CARGO_BIN_EXE_skid");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 /// Long enough (a few seconds per job) to be caught mid-run after its first checkpoint.
 const ITERATIONS: [&str; 2] = ["--iterations", "1000"];
 const CHECKPOINT: [&str; 2] = ["--checkpoint-every", "100"];
+/// `skid slurm` as the test plans (and plans again): three tasks, two at a time.
+const SLURM: [&str; 5] = [
+    "slurm",
+    "--array-parallelism",
+    "2",
+    CHECKPOINT[0],
+    CHECKPOINT[1],
+];
 
 /// A reachable cluster; stopped on drop if this test started it.
 struct Cluster {
@@ -186,7 +203,7 @@ fn wait_for(limit: Duration, what: &str, mut done: impl FnMut() -> bool) {
         );
         std::thread::sleep(Duration::from_millis(50));
     }
-    println!("[{:.1} s until {what}]", start.elapsed().as_secs_f64());
+    say!("[{:.1} s until {what}]", start.elapsed().as_secs_f64());
 }
 
 /// `(file name, SHA-256)` of every file of every job but `job.yaml`, per job id.
@@ -231,15 +248,14 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
             panic!("SKID_REQUIRE_SLURM=1 but no Slurm cluster: {why}")
         }
         Err(why) => {
-            println!("SKIPPED the Slurm test: no Slurm cluster here: {why}");
-            eprintln!("SKIPPED the Slurm test: no Slurm cluster here: {why}");
+            say!("SKIPPED: no Slurm cluster here: {why}");
             return;
         }
     };
     let tmp = tempfile::tempdir().unwrap();
     let (local, shared) = (tmp.path().join("local"), tmp.path().join("results"));
     let scratch = tmp.path().join("scratch/results");
-    println!(
+    say!(
         "sinfo: {}",
         cluster
             .run("sinfo", &["-h", "-o", "%P %a %D %T %c %N"])
@@ -249,19 +265,10 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
     let start = Instant::now();
     let args = ["run", "--jobs", "2", CHECKPOINT[0], CHECKPOINT[1]];
     cluster.skid(&args, &local);
-    println!("[{:.1} s for the local run]", start.elapsed().as_secs_f64());
+    say!("[{:.1} s for the local run]", start.elapsed().as_secs_f64());
 
     // The plan: one 3-task array throttled to 2.
-    let planned = cluster.skid(
-        &[
-            "slurm",
-            "--array-parallelism",
-            "2",
-            CHECKPOINT[0],
-            CHECKPOINT[1],
-        ],
-        &shared,
-    );
+    let planned = cluster.skid(&SLURM, &shared);
     let submit = lines(&planned);
     assert_eq!(submit.len(), 1, "one array:\n{}", text(&planned));
     assert!(
@@ -288,7 +295,7 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
         has_checkpoint(&scratch, &ids[0]) && has_checkpoint(&scratch, &ids[1])
     });
     let squeue = cluster.run("squeue", &["-j", &job]);
-    println!("squeue while tasks 0 and 1 run:\n{squeue}");
+    say!("squeue while tasks 0 and 1 run:\n{squeue}");
     let q = cluster.queue(&job);
     let state = |t: &str| q.iter().find(|(id, ..)| id == &format!("{job}_{t}"));
     assert_eq!(state("0").map(|s| s.1.as_str()), Some("RUNNING"), "{q:?}");
@@ -304,7 +311,7 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
     cluster.run("scontrol", &["requeue", &format!("{job}_1")]);
     cluster.wait_empty(&job);
     let states = cluster.states(&job);
-    println!("array {job} after it ended (task, state, restarts): {states:?}");
+    say!("array {job} after it ended (task, state, restarts): {states:?}");
     assert_eq!(
         states,
         [
@@ -316,7 +323,7 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
 
     // collect names the cancelled task and how to resubmit only it.
     let collected = cluster.skid(&["collect"], &shared);
-    println!("skid collect:\n{}", text(&collected));
+    say!("skid collect:\n{}", text(&collected));
     let resubmit = lines(&collected);
     assert_eq!(resubmit.len(), 1, "{}", text(&collected));
     assert!(
@@ -327,7 +334,7 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
     assert!(text(&collected).contains(&format!("job {}  started, did not finish", ids[0])));
     let again = cluster.submit(&resubmit[0]);
     cluster.wait_empty(&again);
-    println!("resubmitted array {again}: {:?}", cluster.states(&again));
+    say!("resubmitted array {again}: {:?}", cluster.states(&again));
 
     // Bit-identical to the local run; the interrupted jobs really resumed.
     assert_eq!(job_files(&shared), job_files(&local));
@@ -353,19 +360,10 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
     let collected = cluster.skid(&["collect"], &shared);
     assert!(lines(&collected).is_empty(), "{}", text(&collected));
     assert!(text(&collected).contains("slurm: all 3 tasks of"));
-    let second = cluster.skid(
-        &[
-            "slurm",
-            "--array-parallelism",
-            "2",
-            CHECKPOINT[0],
-            CHECKPOINT[1],
-        ],
-        &shared,
-    );
+    let second = cluster.skid(&SLURM, &shared);
     assert!(lines(&second).is_empty(), "{}", text(&second));
     assert!(text(&second).contains("nothing to submit: all 3 jobs are finished"));
     let plans = fs::read_dir(scratch.join("slurm/smoke")).unwrap().count();
     assert_eq!(plans, 2, "the plan folder and `latest`, no new plan");
-    println!("second submission: {}", text(&second).trim());
+    say!("second submission: {}", text(&second).trim());
 }
