@@ -407,7 +407,7 @@ fn parse_max_array_size(config: &str) -> Option<usize> {
 pub enum Unfinished {
     /// No log: the task never started (still pending, or never submitted).
     NotStarted,
-    /// The log shows the job failed.
+    /// The newest run in the log failed.
     Failed,
     /// Started but neither finished nor failed: cancelled, killed, timed out, or still running.
     Stopped,
@@ -433,11 +433,26 @@ pub fn missing(m: &Manifest, spec: &str, files: &PlanFiles) -> Vec<Missing> {
             id: id.clone(),
             why: match fs::read_to_string(files.log(id)) {
                 Err(_) => Unfinished::NotStarted,
-                Ok(log) if log.lines().any(|l| l.starts_with("FAILED")) => Unfinished::Failed,
+                Ok(log) if last_run(&log).any(failed) => Unfinished::Failed,
                 Ok(_) => Unfinished::Stopped,
             },
         })
         .collect()
+}
+
+/// The lines of the newest run in a job's log: each run starts with `== task`.
+fn last_run(log: &str) -> impl Iterator<Item = &str> {
+    let lines: Vec<&str> = log.lines().collect();
+    let start = lines
+        .iter()
+        .rposition(|l| l.starts_with("== task "))
+        .unwrap_or(0);
+    lines.into_iter().skip(start)
+}
+
+/// A failure line: `run_plan`'s `FAILED  <job>` or the `error:` skid exits with.
+fn failed(line: &str) -> bool {
+    line.starts_with("FAILED") || line.starts_with("error: ")
 }
 
 /// Tasks of `spec` that Slurm still has queued or running (`squeue --name`), as

@@ -172,14 +172,19 @@ fn run_one_rejects_an_index_out_of_range_and_a_changed_spec() {
 #[test]
 fn missing_tasks_are_told_apart_by_their_logs() {
     let dir = tempfile::tempdir().unwrap();
-    let mut m = manifest(vec![id(1), id(2), id(3), id(4)]);
+    let mut m = manifest(vec![id(1), id(2), id(3), id(4), id(5)]);
     m.results = dir.path().join("results");
     m.scratch = dir.path().join("scratch");
     let files = PlanFiles::in_dir(&dir.path().join("plan"));
     fs::create_dir_all(&files.logs).unwrap();
     fs::create_dir_all(m.results.join("smoke").join(id(1))).unwrap();
     fs::write(files.log(&id(2)), "== task 5_1\nFAILED  seed 1 (x): boom\n").unwrap();
-    fs::write(files.log(&id(3)), "== task 5_2\n").unwrap();
+    fs::write(files.log(&id(3)), "== task 5_2\nerror: gone\n== task 6_0\n").unwrap();
+    fs::write(
+        files.log(&id(5)),
+        "== task 5_4\nerror: creating results/smoke\n",
+    )
+    .unwrap();
     let got: Vec<(usize, Unfinished)> = missing(&m, "smoke", &files)
         .into_iter()
         .map(|x| (x.index, x.why))
@@ -189,7 +194,8 @@ fn missing_tasks_are_told_apart_by_their_logs() {
         [
             (1, Unfinished::Failed),
             (2, Unfinished::Stopped),
-            (3, Unfinished::NotStarted)
+            (3, Unfinished::NotStarted),
+            (4, Unfinished::Failed)
         ]
     );
 }
