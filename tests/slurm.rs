@@ -26,8 +26,8 @@ macro_rules! say {
 const SKID: &str = env!("CARGO_BIN_EXE_skid");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 /// Long enough (a few seconds per job) to be caught mid-run after its first checkpoint.
-const ITERATIONS: [&str; 2] = ["--iterations", "1000"];
-const CHECKPOINT: [&str; 2] = ["--checkpoint-every", "100"];
+const ITERATIONS: [&str; 2] = ["--iterations", "600"];
+const CHECKPOINT: [&str; 2] = ["--checkpoint-every", "50"];
 /// `skid slurm` as the test plans (and plans again): three tasks, two at a time.
 const SLURM: [&str; 5] = [
     "slurm",
