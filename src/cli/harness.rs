@@ -241,8 +241,16 @@ fn collect(a: &CollectArgs) -> anyhow::Result<()> {
             );
         }
     }
-    let tables = tables::collect(&plan, &layout)?;
-    let paths = tables::write_tables(&tables, &plan.spec, &layout)?;
+    // The Slurm report comes even when no job is finished yet (then the tables fail).
+    let written = write_tables(&plan, &layout, start);
+    slurm::report_missing(&plan, &layout)?;
+    written
+}
+
+/// Collects a plan's finished jobs into runs.csv and curves.csv and says so.
+fn write_tables(plan: &Plan, layout: &Layout, start: Instant) -> anyhow::Result<()> {
+    let tables = tables::collect(plan, layout)?;
+    let paths = tables::write_tables(&tables, &plan.spec, layout)?;
     eprintln!(
         "{}: {} runs, {} curve rows ({} planned jobs not finished) in {:.2} s -> {}",
         plan.spec,
@@ -256,7 +264,7 @@ fn collect(a: &CollectArgs) -> anyhow::Result<()> {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    slurm::report_missing(&plan, &layout)
+    Ok(())
 }
 
 fn verify(results: &Path) -> anyhow::Result<()> {
