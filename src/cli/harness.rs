@@ -8,6 +8,7 @@ use std::time::Instant;
 use anyhow::{bail, Context};
 
 use crate::harness::executor::Trainer;
+use crate::harness::interrupt;
 use crate::harness::rerun::{rerun, Tolerances, Verdict};
 use crate::harness::{
     hashes, load_plan, progress::label, run::run_plan, Layout, PlanOptions, SeedRange, Settings,
@@ -131,6 +132,7 @@ fn plan_options(select: &Selection, shard: Option<Shard>) -> PlanOptions {
 
 fn run_spec(a: &RunArgs) -> anyhow::Result<()> {
     let plan = load_plan(&a.spec, &plan_options(&a.select, a.shard))?;
+    interrupt::install().context("installing the signal handlers")?;
     let layout = layout(&a.place);
     let settings = settings(a.jobs);
     let shard = a.shard.map_or(String::new(), |s| format!(" (shard {s})"));
@@ -151,17 +153,28 @@ fn run_spec(a: &RunArgs) -> anyhow::Result<()> {
         &settings,
     )?;
     eprintln!(
-        "{}: {} ran, {} already done, {} failed in {:.1} s",
+        "{}: {} ran, {} already done, {} failed{} in {:.1} s",
         plan.spec,
         report.ran.len(),
         report.skipped.len(),
         report.failed.len(),
+        stop_counts(&report),
         start.elapsed().as_secs_f64()
     );
+    for (id, e) in &report.failed {
+        eprintln!("  failed {id}: {e}");
+    }
+    if let Some(sig) = report.signal {
+        eprintln!(
+            "interrupted by {}: {} running job(s) checkpointed and marked interrupted, {} not started",
+            interrupt::name(sig),
+            report.interrupted.len(),
+            report.not_started.len()
+        );
+        eprintln!("interrupted: resume with `{}`", resume_command());
+        std::process::exit(interrupt::exit_code(sig));
+    }
     if !report.failed.is_empty() {
-        for (id, e) in &report.failed {
-            eprintln!("  failed {id}: {e}");
-        }
         bail!(
             "{} of {} jobs failed; rerun the same command to retry them (finished jobs are kept)",
             report.failed.len(),
@@ -169,6 +182,33 @@ fn run_spec(a: &RunArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// ", 2 interrupted, 1 not started" after a stop signal, else nothing.
+fn stop_counts(r: &crate::harness::Report) -> String {
+    match r.signal {
+        Some(_) => format!(
+            ", {} interrupted, {} not started",
+            r.interrupted.len(),
+            r.not_started.len()
+        ),
+        None => String::new(),
+    }
+}
+
+/// This command line again, as `skid ...`, to paste after an interruption.
+fn resume_command() -> String {
+    let words = std::env::args().skip(1).map(|a| {
+        if a.is_empty() || a.contains(|c: char| c.is_whitespace() || "'\"$`\\".contains(c)) {
+            format!("'{}'", a.replace('\'', "'\\''"))
+        } else {
+            a
+        }
+    });
+    std::iter::once("skid".to_string())
+        .chain(words)
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn collect(a: &CollectArgs) -> anyhow::Result<()> {

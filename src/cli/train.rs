@@ -98,7 +98,16 @@ pub fn run(args: TrainArgs) -> Result<()> {
         checkpoint_every: args.checkpoint_every,
         progress: Some(&report),
     };
-    training::train(&cfg, &opts)?;
+    crate::harness::interrupt::install().context("installing the signal handlers")?;
+    training::train(&cfg, &opts).map_err(
+        |e| match crate::harness::interrupt::Interrupted::find(&e) {
+            Some(_) if opts.checkpoint_dir.is_some() => e.context(
+                "stopped; resume with the same command (it continues from the checkpoint)",
+            ),
+            Some(_) => e.context("stopped; give --checkpoint-dir to be able to resume"),
+            None => e,
+        },
+    )?;
     bar.finish();
     eprintln!("wrote {}", args.out.display());
     Ok(())

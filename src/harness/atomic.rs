@@ -63,8 +63,11 @@ pub fn publish_dir(src: &Path, dst: &Path) -> io::Result<()> {
     match fs::rename(src, dst) {
         Err(e) if e.kind() == io::ErrorKind::CrossesDevices => {
             let staging = temp_sibling(dst);
-            copy_dir(src, &staging)?;
-            fs::rename(&staging, dst)?;
+            // A copy that fails (a full disk) must not leave its part behind.
+            if let Err(e) = copy_dir(src, &staging).and_then(|()| fs::rename(&staging, dst)) {
+                let _ = fs::remove_dir_all(&staging);
+                return Err(e);
+            }
             fs::remove_dir_all(src)?;
         }
         other => other?,

@@ -59,6 +59,7 @@ pub mod fake {
 
     use super::*;
     use crate::harness::atomic::write_atomic;
+    use crate::harness::interrupt::Interrupted;
     use crate::harness::plan::{hex, job_id};
 
     /// The fake "diverges" for this S, to test that one failed job does not stop the others.
@@ -69,6 +70,8 @@ pub mod fake {
         pub checkpoint_every: u64,
         /// Fail once this iteration is reached (after its checkpoint), like a killed process.
         pub crash_at: Option<u64>,
+        /// Stop as the real trainer does on a signal: checkpoint, then [`Interrupted`].
+        pub interrupt_at: Option<u64>,
         pub delay: Duration,
         pub calls: AtomicUsize,
         /// Jobs running now, and the most that ever ran at once.
@@ -153,6 +156,15 @@ pub mod fake {
                 if self.checkpoint_every > 0 && c.iteration % self.checkpoint_every == 0 {
                     c.state = hex(&state);
                     write_atomic(&file, &serde_json::to_vec(&c)?)?;
+                }
+                if self.interrupt_at == Some(c.iteration) {
+                    c.state = hex(&state);
+                    write_atomic(&file, &serde_json::to_vec(&c)?)?;
+                    return Err(Interrupted {
+                        signal: libc::SIGTERM,
+                        iteration: c.iteration,
+                    }
+                    .into());
                 }
                 if self.crash_at == Some(c.iteration) {
                     bail!("fake trainer: simulated crash at iteration {}", c.iteration);

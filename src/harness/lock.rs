@@ -48,6 +48,29 @@ impl JobLock {
         })
     }
 
+    /// Waits for the lock, polling, until `stop` says to give up (`None`):
+    /// a blocking `flock` would not notice a stop signal. Like [`Self::acquire`]
+    /// it opens the file once, so a lock file the holder deletes when it
+    /// finishes is not created again.
+    pub fn acquire_unless(path: &Path, stop: &dyn Fn() -> bool) -> io::Result<Option<JobLock>> {
+        let file = open(path)?;
+        loop {
+            match file.try_lock() {
+                Ok(()) => {
+                    return Ok(Some(JobLock {
+                        _file: file,
+                        path: path.to_path_buf(),
+                    }))
+                }
+                Err(TryLockError::WouldBlock) if stop() => return Ok(None),
+                Err(TryLockError::WouldBlock) => {
+                    std::thread::sleep(std::time::Duration::from_millis(50))
+                }
+                Err(TryLockError::Error(e)) => return Err(e),
+            }
+        }
+    }
+
     /// Releases the lock and deletes its file. Only for a finished job: anyone
     /// who takes a lock checks for the finished folder first, so a waiter on the
     /// deleted file and a newcomer on a fresh one both skip the job.

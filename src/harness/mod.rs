@@ -4,12 +4,15 @@
 //!
 //! Stages, one module each: [`node`] and [`spec`] parse a spec, [`plan`]
 //! expands it into jobs, [`run`] executes them through an [`executor::Executor`]
-//! with [`lock`]s and [`atomic`] writes, [`record`] writes `job.yaml`,
+//! with [`lock`]s and [`atomic`] writes, stops cleanly on a signal
+//! ([`interrupt`]) and marks unfinished jobs ([`status`]), [`record`] writes `job.yaml`,
 //! [`hashes`] keeps `SHA256SUMS`, and [`rerun`] reproduces stored jobs.
 //! `docs/harness.md` describes the spec format and the results layout.
 pub mod atomic;
+pub mod diagnose;
 pub mod executor;
 pub mod hashes;
+pub mod interrupt;
 pub mod lock;
 pub mod node;
 pub mod plan;
@@ -18,6 +21,7 @@ pub mod record;
 pub mod rerun;
 pub mod run;
 pub mod spec;
+pub mod status;
 
 pub use plan::{Job, Plan, PlanOptions, SeedRange, Shard};
 pub use run::{Layout, Report, Settings};

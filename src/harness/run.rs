@@ -7,19 +7,22 @@
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::Context;
 
-use super::atomic::publish_dir;
+use super::atomic::{publish_dir, temp_sibling};
+use super::diagnose;
 use super::executor::Executor;
 use super::hashes;
+use super::interrupt::{self, Interrupted};
 use super::lock::JobLock;
 use super::plan::{Job, Plan};
 use super::progress::{label, Display};
 use super::record::JobRecord;
+use super::status::{JobStatus, State};
 
 /// Where results, scratch work, checkpoints and locks live.
 #[derive(Clone, Debug)]
@@ -57,8 +60,13 @@ impl Layout {
         self.spec_dir(&job.spec).join(&job.id)
     }
 
-    fn work_dir(&self, job: &Job) -> PathBuf {
+    /// The scratch folder of a job: partial outputs, checkpoints, lock, status.
+    pub fn work_dir(&self, job: &Job) -> PathBuf {
         self.scratch.join(&job.spec).join(&job.id)
+    }
+
+    pub fn lock_file(&self, job: &Job) -> PathBuf {
+        self.work_dir(job).join("lock")
     }
 
     pub fn sums_lock(&self) -> PathBuf {
@@ -81,6 +89,12 @@ pub struct Report {
     pub skipped: Vec<String>,
     /// (job id, error chain).
     pub failed: Vec<(String, String)>,
+    /// Stopped by a signal after writing a checkpoint.
+    pub interrupted: Vec<String>,
+    /// Left alone because a stop signal came first.
+    pub not_started: Vec<String>,
+    /// The stop signal, if one arrived (`interrupt`).
+    pub signal: Option<i32>,
 }
 
 enum Outcome {
@@ -89,6 +103,9 @@ enum Outcome {
     /// Another process holds the lock; try again, waiting, after the free jobs.
     Busy,
     Failed(String),
+    Interrupted,
+    /// A stop signal came before the job started.
+    NotStarted,
 }
 
 /// Runs every unfinished job of `plan`. Fails only if the pool cannot start;
@@ -99,8 +116,8 @@ pub fn run_plan(
     exec: &dyn Executor,
     settings: &Settings,
 ) -> anyhow::Result<Report> {
-    fs::create_dir_all(layout.spec_dir(&plan.spec))
-        .with_context(|| format!("creating {}", layout.spec_dir(&plan.spec).display()))?;
+    ensure_writable(&layout.spec_dir(&plan.spec))?;
+    ensure_writable(&layout.scratch.join(&plan.spec))?;
     let todo: Vec<&Job> = plan
         .jobs
         .iter()
@@ -118,7 +135,17 @@ pub fn run_plan(
         .build()
         .context("starting the worker pool")?;
     let all: Vec<&Job> = plan.jobs.iter().collect();
-    let first = on_workers(&pool, &all, |j| attempt(j, layout, exec, &display, false));
+    // Set by a stop signal, or by a job that saw one: no new job starts.
+    let stopping = AtomicBool::new(false);
+    let stop = || stopping.load(Ordering::SeqCst) || interrupt::requested().is_some();
+    let run = |j: &Job, wait: bool| {
+        let outcome = attempt(j, layout, exec, &display, wait, &stop);
+        if matches!(outcome, Outcome::Interrupted) {
+            stopping.store(true, Ordering::SeqCst);
+        }
+        outcome
+    };
+    let first = on_workers(&pool, &all, &stop, |j| run(j, false));
     let busy: Vec<&Job> = plan
         .jobs
         .iter()
@@ -126,15 +153,18 @@ pub fn run_plan(
         .filter(|(_, o)| matches!(o, Outcome::Busy))
         .map(|(j, _)| j)
         .collect();
-    if !busy.is_empty() {
+    if !busy.is_empty() && !stop() {
         display.println(&format!(
             "waiting for {} job(s) running in another process",
             busy.len()
         ));
     }
-    let second = on_workers(&pool, &busy, |j| attempt(j, layout, exec, &display, true));
+    let second = on_workers(&pool, &busy, &stop, |j| run(j, true));
     display.finish();
-    let mut report = Report::default();
+    let mut report = Report {
+        signal: interrupt::requested(),
+        ..Report::default()
+    };
     let outcomes = plan
         .jobs
         .iter()
@@ -146,9 +176,25 @@ pub fn run_plan(
             Outcome::Ran => report.ran.push(job.id.clone()),
             Outcome::Skipped | Outcome::Busy => report.skipped.push(job.id.clone()),
             Outcome::Failed(e) => report.failed.push((job.id.clone(), e)),
+            Outcome::Interrupted => report.interrupted.push(job.id.clone()),
+            Outcome::NotStarted => report.not_started.push(job.id.clone()),
         }
     }
     Ok(report)
+}
+
+/// Creates `dir` and proves a file can be written in it, so that a read-only
+/// or full folder fails the run before any training, not after hours of it.
+fn ensure_writable(dir: &Path) -> anyhow::Result<()> {
+    let probe = || -> std::io::Result<()> {
+        fs::create_dir_all(dir)?;
+        // A name of this process's own: two runs may probe at once.
+        let path = temp_sibling(&dir.join("write-probe"));
+        let written = fs::write(&path, b"skid").and_then(|()| fs::File::open(&path)?.sync_all());
+        let _ = fs::remove_file(&path);
+        written
+    };
+    probe().map_err(|e| anyhow::Error::new(e).context(format!("{} is not writable", dir.display())))
 }
 
 /// Runs `f` on every job, one job at a time per pool thread, in plan order.
@@ -160,6 +206,7 @@ pub fn run_plan(
 fn on_workers<F: Fn(&Job) -> Outcome + Sync>(
     pool: &rayon::ThreadPool,
     jobs: &[&Job],
+    stop: &(dyn Fn() -> bool + Sync),
     f: F,
 ) -> Vec<Outcome> {
     let next = AtomicUsize::new(0);
@@ -167,7 +214,7 @@ fn on_workers<F: Fn(&Job) -> Outcome + Sync>(
     pool.broadcast(|_| loop {
         let i = next.fetch_add(1, Ordering::SeqCst);
         let Some(job) = jobs.get(i) else { break };
-        let outcome = f(job);
+        let outcome = if stop() { Outcome::NotStarted } else { f(job) };
         *slots[i].lock().expect("no worker panicked holding a slot") = Some(outcome);
     });
     slots
@@ -186,19 +233,21 @@ fn attempt(
     exec: &dyn Executor,
     display: &Display,
     wait: bool,
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> Outcome {
     let done = layout.job_dir(job);
     let iterations = job.config.train.iterations;
     if done.exists() {
         return Outcome::Skipped;
     }
-    let lock_path = layout.work_dir(job).join("lock");
+    let lock_path = layout.lock_file(job);
     let lock = match if wait {
-        JobLock::acquire(&lock_path).map(Some)
+        JobLock::acquire_unless(&lock_path, stop)
     } else {
         JobLock::try_acquire(&lock_path)
     } {
         Ok(Some(l)) => l,
+        Ok(None) if wait => return Outcome::NotStarted,
         Ok(None) => return Outcome::Busy,
         Err(e) => return Outcome::Failed(format!("cannot lock {}: {e}", lock_path.display())),
     };
@@ -219,13 +268,31 @@ fn attempt(
             ));
             Outcome::Ran
         }
-        Err(e) => {
-            let msg = format!("{e:#}");
-            display.count(false);
-            display.println(&format!("FAILED  {} ({}): {msg}", label(job), job.id));
-            Outcome::Failed(msg)
-        }
+        Err(e) => stopped(job, layout, display, &e),
     }
+}
+
+/// Marks a job that did not finish as interrupted or failed in its scratch
+/// folder (for `skid collect`), and says so.
+fn stopped(job: &Job, layout: &Layout, display: &Display, e: &anyhow::Error) -> Outcome {
+    let (state, outcome, msg) = match Interrupted::find(e) {
+        Some(i) => (State::Interrupted, Outcome::Interrupted, i.to_string()),
+        None => {
+            let msg = diagnose::describe(e);
+            (State::Failed, Outcome::Failed(msg.clone()), msg)
+        }
+    };
+    display.count(false);
+    let word = if state == State::Interrupted {
+        "STOPPED"
+    } else {
+        "FAILED "
+    };
+    display.println(&format!("{word} {} ({}): {msg}", label(job), job.id));
+    if let Err(w) = JobStatus::new(state, msg).write(&layout.work_dir(job)) {
+        display.println(&format!("warning: {}", diagnose::describe(&w)));
+    }
+    outcome
 }
 
 /// Trains one job in its scratch folder, then publishes it in one rename.
@@ -244,6 +311,7 @@ fn execute(
     }
     fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     fs::create_dir_all(&ckpt).with_context(|| format!("creating {}", ckpt.display()))?;
+    JobStatus::new(State::Running, "").write(&work)?;
     let resumed = fs::read_dir(&ckpt)?.next().is_some();
     let start = Instant::now();
     let bar = display.start(job);

@@ -8,6 +8,7 @@
 //! draw comes from generators seeded by it, and the loop runs on one thread.
 
 mod checkpoint;
+mod guard;
 mod outputs;
 pub mod step;
 
@@ -21,9 +22,11 @@ use serde::{Deserialize, Serialize};
 use crate::config::RunConfig;
 use crate::data::{self, Batcher, Dataset, Standardizer};
 use crate::evaluation::{self, Metrics};
+use crate::harness::interrupt::{self, Interrupted};
 use crate::model::preprocess::{Inputs, VelocityScale};
 use crate::model::{AdamW, Priors, Skid};
 pub use checkpoint::CHECKPOINT_FILE;
+pub use guard::{NonFinite, Term, INJECT_ENV};
 pub use outputs::{CurveRow, Summary};
 
 /// Reported to the caller after every iteration.
@@ -364,6 +367,7 @@ fn run_until(
     let dev = dfdx::prelude::Cpu::default();
     let mut last_eval = None;
     while state.iteration < until {
+        stop_if_interrupted(setup, state, opts, phase)?;
         // Continuous learning: at a phase change, store the finished phase's
         // model and switch the training data.
         if let Some(k) = setup
@@ -379,7 +383,7 @@ fn run_until(
         let idx = batcher.next_batch().to_vec();
         setup.model.store = std::mem::take(&mut state.params);
         let terms = step::train_step(setup, state, &idx, &dev)
-            .with_context(|| format!("training iteration {}", state.iteration))?;
+            .with_context(|| format!("training iteration {}", state.iteration + 1))?;
         state.params = std::mem::take(&mut setup.model.store);
         state.batcher = batcher.state();
         state.iteration += 1;
@@ -393,6 +397,8 @@ fn run_until(
         let mut test_ll = None;
         if state.iteration % t.eval_every == 0 || state.iteration == t.iterations {
             let eval = setup.evaluate(state);
+            guard::check(Term::TestLl, eval.metrics.test_ll, state.iteration)
+                .with_context(|| format!("evaluation after iteration {}", state.iteration))?;
             test_ll = Some(eval.metrics.test_ll);
             let mut row = CurveRow::new(
                 state.iteration,
@@ -429,6 +435,32 @@ fn run_until(
         }
     }
     Ok(last_eval)
+}
+
+/// Between two iterations: if a stop signal arrived, writes a checkpoint of
+/// `state` (where this part of the run keeps them) and fails with [`Interrupted`].
+fn stop_if_interrupted(
+    setup: &Setup,
+    state: &State,
+    opts: &RunOptions,
+    phase: Phase,
+) -> Result<()> {
+    let Some(signal) = interrupt::requested() else {
+        return Ok(());
+    };
+    let kept = match (opts.checkpoint_dir, phase.checkpoints) {
+        (Some(dir), true) => {
+            checkpoint::save(dir, &setup.cfg, state)?;
+            state.iteration
+        }
+        // Restart candidates keep no checkpoints: the run starts them again.
+        _ => 0,
+    };
+    Err(Interrupted {
+        signal,
+        iteration: kept,
+    }
+    .into())
 }
 
 /// The metrics of the curve row with the highest test log-likelihood, and of the last one.

@@ -1,8 +1,9 @@
 //! One optimisation step of Eq. (elbo_capacities) with IWAE.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use dfdx::prelude::*;
 
+use super::guard::{check, Term};
 use super::{Setup, State};
 use crate::model::{ParamStore, Sampling};
 use crate::objective::{batch_prior_kl, capacity, iwae};
@@ -46,28 +47,23 @@ pub fn train_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu
         kl_s.as_vec()[0] as f64,
         rec.as_vec()[0] as f64,
     );
-    for (name, v) in [
-        ("reconstruction (IWAE)", rec_v),
-        ("KL_d", kl_d_v),
-        ("KL_s", kl_s_v),
-    ] {
-        if !v.is_finite() {
-            bail!("the {name} term became {v}; lower train.lr or check the data for NaN/inf");
-        }
-    }
+    // Guards (1-based iteration): they only read values computed anyway.
+    let n = it + 1;
+    check(Term::Reconstruction, rec_v, n)?;
+    check(Term::KlD, kl_d_v, n)?;
+    check(Term::KlS, kl_s_v, n)?;
     let loss = rec.negate()
         + capacity(kl_d, c_d, t.gamma_d)
         + capacity(kl_s, c_s, t.gamma_s)
         + pass.anchor;
+    check(Term::Loss, loss.as_vec()[0] as f64, n)?;
     let mut grads = loss.backward();
     let mut g: Vec<Vec<f32>> = w
         .iter()
         .map(|p| grads.get_or_alloc_mut(p).map(|v| v.to_vec()))
         .collect::<Result<_, _>>()?;
     let norm = ParamStore::global_norm(&g);
-    if !norm.is_finite() {
-        bail!("the gradient norm became {norm}; lower train.lr or enable train.grad_clip");
-    }
+    check(Term::GradientNorm, norm, n)?;
     if t.grad_clip > 0.0 && norm > t.grad_clip {
         let scale = (t.grad_clip / norm) as f32;
         g.iter_mut().flatten().for_each(|v| *v *= scale);

@@ -233,3 +233,55 @@ fn the_default_scratch_folder_sits_beside_the_results() {
         Path::new("/a/b/scratch/res")
     );
 }
+
+#[test]
+fn an_interrupted_run_marks_its_jobs_starts_no_more_and_resumes_to_the_same_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let (clean, stopped) = (
+        Layout::new(&dir.path().join("clean"), None),
+        Layout::new(&dir.path().join("stopped"), None),
+    );
+    let p = plan(SPEC);
+    run_plan(&p, &clean, &fake(25), &settings(2)).unwrap();
+    let stop = Fake {
+        checkpoint_every: 25,
+        interrupt_at: Some(70),
+        ..Default::default()
+    };
+    let r = run_plan(&p, &stopped, &stop, &settings(2)).unwrap();
+    assert!(r.ran.is_empty() && r.failed.is_empty(), "{r:?}");
+    assert!(!r.interrupted.is_empty(), "{r:?}");
+    assert_eq!(r.interrupted.len() + r.not_started.len(), 4, "{r:?}");
+    assert_eq!(
+        stop.calls.load(Ordering::SeqCst),
+        r.interrupted.len(),
+        "no job started after the first interruption"
+    );
+    for job in p.jobs.iter().filter(|j| r.interrupted.contains(&j.id)) {
+        let status = JobStatus::read(&stopped.work_dir(job)).unwrap().unwrap();
+        assert_eq!(status.state, State::Interrupted);
+        assert!(status.detail.contains("after iteration 70"), "{status:?}");
+        assert!(!stopped.job_dir(job).exists());
+    }
+    let r = run_plan(&p, &stopped, &fake(25), &settings(2)).unwrap();
+    assert_eq!(r.ran.len(), 4);
+    assert_eq!(contents(&clean.results), contents(&stopped.results));
+}
+
+#[test]
+fn a_read_only_results_path_fails_before_any_job_starts() {
+    let dir = tempfile::tempdir().unwrap();
+    // A file where the results folder should be: nothing can be created in it.
+    let results = dir.path().join("results");
+    fs::write(&results, "not a folder").unwrap();
+    let exec = fake(0);
+    let e = run_plan(
+        &plan(SPEC),
+        &Layout::new(&results, None),
+        &exec,
+        &settings(1),
+    )
+    .unwrap_err();
+    assert!(format!("{e:#}").contains("is not writable"), "{e:#}");
+    assert_eq!(exec.calls.load(Ordering::SeqCst), 0, "nothing was trained");
+}
