@@ -233,7 +233,7 @@ fn collect(a: &CollectArgs) -> anyhow::Result<()> {
     let tables = tables::collect(&plan, &layout)?;
     let paths = tables::write_tables(&tables, &plan.spec, &layout)?;
     eprintln!(
-        "{}: {} runs, {} curve rows ({} planned jobs not finished) in {:.2} s -> {}",
+        "{}: {} runs, {} curve rows ({} planned jobs not finished, not collected) in {:.2} s -> {}",
         plan.spec,
         tables.runs.height(),
         tables.curves.height(),
@@ -245,7 +245,22 @@ fn collect(a: &CollectArgs) -> anyhow::Result<()> {
             .collect::<Vec<_>>()
             .join(", ")
     );
+    report_unfinished(&tables.unfinished);
     Ok(())
+}
+
+/// The unfinished jobs by kind, and each failed or interrupted one with its reason.
+fn report_unfinished(unfinished: &[(String, crate::harness::status::Unfinished)]) {
+    use crate::harness::status::Unfinished as U;
+    if unfinished.is_empty() {
+        return;
+    }
+    eprintln!("  not collected: {}", tables::count_kinds(unfinished));
+    for (id, u) in unfinished {
+        if let U::Failed(why) | U::Interrupted(why) = u {
+            eprintln!("  {} {id}: {why}", u.kind());
+        }
+    }
 }
 
 fn verify(results: &Path) -> anyhow::Result<()> {

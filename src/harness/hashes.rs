@@ -108,6 +108,25 @@ pub fn covered_files(dir: &Path) -> io::Result<Vec<PathBuf>> {
     Ok(files)
 }
 
+/// The files of `dir` (one level) that do not match `results/SHA256SUMS`, each
+/// with what is wrong: a truncated or changed file, or one SHA256SUMS lacks.
+/// `skid collect` reads no job that has one.
+pub fn mismatches(results: &Path, dir: &Path) -> io::Result<Vec<(String, &'static str)>> {
+    let sums = read_sums(results)?;
+    let mut bad = Vec::new();
+    for file in covered_files(dir)? {
+        let name = relative(results, &file);
+        match sums.get(&name) {
+            None => bad.push((name, "not listed in SHA256SUMS")),
+            Some(d) if *d != hash_file(&file)? => {
+                bad.push((name, "differs from SHA256SUMS (truncated or changed)"))
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(bad)
+}
+
 /// What `skid verify` found.
 #[derive(Debug, Default, PartialEq)]
 pub struct Verification {

@@ -23,6 +23,7 @@ use serde_json::Value as J;
 use crate::harness::atomic::write_atomic;
 use crate::harness::hashes;
 use crate::harness::run::Layout;
+use crate::harness::status::Unfinished;
 use crate::harness::{Job, Plan};
 pub use bands::{bands, BAND_QUANTILES};
 use columns::{flatten, json_column};
@@ -42,6 +43,8 @@ pub struct Tables {
     pub curves: DataFrame,
     /// Ids of planned jobs without a finished folder (left out of the tables).
     pub missing: Vec<String>,
+    /// The same jobs, each with why it is not finished (failed, interrupted, ...).
+    pub unfinished: Vec<(String, Unfinished)>,
 }
 
 /// The columns that identify a job, with this job's values.
@@ -59,14 +62,25 @@ fn job_keys(job: &Job) -> Vec<(String, J)> {
 pub fn collect(plan: &Plan, layout: &Layout) -> anyhow::Result<Tables> {
     let (done, missing): (Vec<&Job>, Vec<&Job>) =
         plan.jobs.iter().partition(|j| layout.job_dir(j).exists());
+    let unfinished = missing
+        .iter()
+        .map(|j| {
+            Ok((
+                j.id.clone(),
+                Unfinished::of(&layout.work_dir(j), &layout.lock_file(j))?,
+            ))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
     if done.is_empty() {
         bail!(
-            "no finished job of `{}` in {}: run `skid run` first ({} planned)",
+            "no finished job of `{}` in {}: run `skid run` first ({} planned: {})",
             plan.spec,
             layout.spec_dir(&plan.spec).display(),
-            plan.jobs.len()
+            plan.jobs.len(),
+            count_kinds(&unfinished)
         );
     }
+    refuse_corrupt(plan, &done, layout)?;
     let sort_keys: Vec<String> = plan.jobs[0]
         .point
         .iter()
@@ -84,7 +98,49 @@ pub fn collect(plan: &Plan, layout: &Layout) -> anyhow::Result<Tables> {
         runs,
         curves,
         missing: missing.iter().map(|j| j.id.clone()).collect(),
+        unfinished,
     })
+}
+
+/// "2 failed, 1 interrupted": how many unfinished jobs of each kind.
+pub fn count_kinds(unfinished: &[(String, Unfinished)]) -> String {
+    let mut counts: Vec<(&str, usize)> = Vec::new();
+    for (_, u) in unfinished {
+        match counts.iter_mut().find(|(k, _)| *k == u.kind()) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((u.kind(), 1)),
+        }
+    }
+    counts
+        .iter()
+        .map(|(k, n)| format!("{n} {k}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Fails, naming every file, if a finished job's CSV or JSON does not match
+/// SHA256SUMS: a truncated file must never become a row of a table.
+fn refuse_corrupt(plan: &Plan, done: &[&Job], layout: &Layout) -> anyhow::Result<()> {
+    let mut bad = Vec::new();
+    for job in done {
+        let dir = layout.job_dir(job);
+        for (name, what) in hashes::mismatches(&layout.results, &dir)
+            .with_context(|| format!("checking {} against SHA256SUMS", dir.display()))?
+        {
+            bad.push(format!("  {}: {what}", layout.results.join(name).display()));
+        }
+    }
+    if bad.is_empty() {
+        return Ok(());
+    }
+    bail!(
+        "{} stored file(s) of `{}` do not match {}; nothing was collected:\n{}\n\
+         restore the files, or delete their job folders and run `skid run` again to redo those jobs",
+        bad.len(),
+        plan.spec,
+        layout.results.join(hashes::SUMS_FILE).display(),
+        bad.join("\n")
+    )
 }
 
 fn sorted(df: DataFrame, by: &[String]) -> PolarsResult<DataFrame> {

@@ -224,3 +224,59 @@ fn curves_stack_with_integer_columns_widened_to_floats_where_jobs_disagree() {
         .to_string();
     assert!(e.contains("c/curve.csv has the columns"), "{e}");
 }
+
+#[test]
+fn a_truncated_csv_stops_collect_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let layout = Layout::new(&dir.path().join("results"), None);
+    run(&layout, &PlanOptions::default());
+    let p = plan(&PlanOptions::default());
+    let victim = layout.job_dir(&p.jobs[1]).join("curve.csv");
+    let text = fs::read(&victim).unwrap();
+    fs::write(&victim, &text[..text.len() / 2]).unwrap();
+    let e = format!("{:#}", collect(&p, &layout).err().expect("refused"));
+    assert!(
+        e.contains(&format!(
+            "{}: differs from SHA256SUMS (truncated or changed)",
+            victim.display()
+        )) && e.contains("nothing was collected"),
+        "{e}"
+    );
+    assert!(!layout.spec_dir("exp").join(RUNS_FILE).exists());
+}
+
+#[test]
+fn failed_and_interrupted_jobs_are_counted_and_never_collected() {
+    use crate::harness::status::{JobStatus, State};
+    let dir = tempfile::tempdir().unwrap();
+    let layout = Layout::new(&dir.path().join("results"), None);
+    let p = plan(&PlanOptions::default());
+    let stop = Fake {
+        checkpoint_every: 20,
+        interrupt_at: Some(60),
+        ..Default::default()
+    };
+    let settings = Settings {
+        threads: 1,
+        show_progress: false,
+    };
+    // One job finishes, the next is interrupted, the rest never start.
+    let first = Plan {
+        spec: p.spec.clone(),
+        jobs: p.jobs[..1].to_vec(),
+    };
+    run_plan(&first, &layout, &Fake::default(), &settings).unwrap();
+    let r = run_plan(&p, &layout, &stop, &settings).unwrap();
+    assert_eq!((r.interrupted.len(), r.not_started.len()), (1, 2), "{r:?}");
+    // A job that failed (as a NaN guard would) in an earlier run.
+    fs::create_dir_all(layout.work_dir(&p.jobs[3])).unwrap();
+    JobStatus::new(State::Failed, "the KL_d term became NaN")
+        .write(&layout.work_dir(&p.jobs[3]))
+        .unwrap();
+    let t = collect(&p, &layout).unwrap();
+    assert_eq!(t.runs.height(), 1);
+    assert_eq!(
+        count_kinds(&t.unfinished),
+        "1 interrupted, 1 not started, 1 failed"
+    );
+}
