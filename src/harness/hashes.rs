@@ -91,6 +91,21 @@ pub fn record_as(results: &Path, lock: &Path, files: &[(PathBuf, PathBuf)]) -> i
     for (stored, now) in files.iter().filter(|(s, _)| covered(s)) {
         sums.insert(relative(results, stored), hash_file(now)?);
     }
+    write_sums(results, &sums)
+}
+
+/// Removes the entries of `files` (stored paths under `results`): the undo of
+/// [`record_as`] for a job whose folder could not be published after all.
+pub fn forget(results: &Path, lock: &Path, files: &[PathBuf]) -> io::Result<()> {
+    let _held = JobLock::acquire(lock)?;
+    let mut sums = read_sums(results)?;
+    for f in files {
+        sums.remove(&relative(results, f));
+    }
+    write_sums(results, &sums)
+}
+
+fn write_sums(results: &Path, sums: &BTreeMap<String, String>) -> io::Result<()> {
     let text: String = sums
         .iter()
         .map(|(name, digest)| format!("{digest}  {name}\n"))

@@ -333,12 +333,39 @@ fn execute(
         .collect();
     hashes::record_as(&layout.results, &layout.sums_lock(), &files)
         .context("updating SHA256SUMS")?;
-    publish_dir(&out, &done)
-        .with_context(|| format!("moving {} to {}", out.display(), done.display()))?;
+    if let Err(e) = publish_dir(&out, &done) {
+        let e = anyhow::Error::new(e).context(format!(
+            "moving {} to {}",
+            out.display(),
+            done.display()
+        ));
+        return Err(unlist_unpublished(layout, &done, &files, e));
+    }
     lock.remove()
         .with_context(|| format!("removing the lock of {}", job.id))?;
     fs::remove_dir_all(&work)
         .with_context(|| format!("removing the checkpoints in {}", work.display()))
+}
+
+/// After a failed publish (a full disk): takes the job's entries out of
+/// SHA256SUMS again, so `skid verify` passes on what is stored. If even that
+/// fails, the error says that the next run fixes it.
+fn unlist_unpublished(
+    layout: &Layout,
+    done: &Path,
+    files: &[(PathBuf, PathBuf)],
+    e: anyhow::Error,
+) -> anyhow::Error {
+    if done.exists() {
+        return e; // it was published; only a later step failed
+    }
+    let stored: Vec<PathBuf> = files.iter().map(|(s, _)| s.clone()).collect();
+    match hashes::forget(&layout.results, &layout.sums_lock(), &stored) {
+        Ok(()) => e,
+        Err(undo) => e.context(format!(
+            "SHA256SUMS still lists this job's files ({undo}); the next `skid run` redoes the job and fixes it"
+        )),
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,354 @@
+#!/usr/bin/env bash
+# The fault-injection campaign of docs/reliability.md: provokes every fault
+# below on experiments/smoke.yaml, checks after each one that what was stored
+# is still valid (`skid verify`), lets skid recover (resume, rerun), and
+# compares the finished results with an undisturbed run, file by file.
+#
+#   scripts/faults.sh                 # the full campaign, rewrites the table in docs/reliability.md
+#   KILLS=5 TERMS=2 scripts/faults.sh --no-doc   # shorter, prints the table only
+#
+# Needs root for the tmpfs and read-only bind mounts (rows are marked
+# "not run" otherwise). Every trial works in its own temporary folder.
+set -uo pipefail
+shopt -s nullglob
+
+cd "$(dirname "$0")/.."
+KILLS=${KILLS:-20}
+TERMS=${TERMS:-5}
+TRIALS=${TRIALS:-3}
+SEED=${SEED:-$(date +%s)}
+RANDOM=$SEED
+DOC=docs/reliability.md
+WRITE_DOC=1
+[ "${1:-}" = "--no-doc" ] && WRITE_DOC=0
+
+cargo build --release --locked --quiet || exit 1
+SKID=$PWD/target/release/skid
+SPEC=$PWD/experiments/smoke.yaml
+WORK=$(mktemp -d /tmp/skid-faults.XXXXXX)
+# Every mount the campaign made lies under $WORK; deepest first.
+unmount_all() {
+  awk -v w="$WORK" 'index($2, w) == 1 {print $2}' /proc/mounts | sort -r | xargs -r -n1 umount
+}
+cleanup() {
+  unmount_all
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+ROWS=$WORK/rows.md
+: >"$ROWS"
+log() { echo "faults: $*" >&2; }
+
+# One hash over every stored file of a results folder except job.yaml (the
+# only file that may differ: wall time, host), SHA256SUMS included.
+digest() {
+  (cd "$1" && find . -type f ! -name job.yaml ! -name '.*' ! -name runs.csv ! -name curves.csv -print0 |
+    sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16)
+}
+
+# True if what is stored in $1 passes `skid verify` (or nothing is stored yet).
+valid() {
+  [ ! -e "$1/SHA256SUMS" ] && return 0
+  "$SKID" verify --results "$1" >/dev/null 2>&1
+}
+
+run() { # results-dir [extra args...]
+  local r=$1
+  shift
+  "$SKID" run "$SPEC" --jobs 2 --checkpoint-every 20 --results "$r" "$@"
+}
+
+# A fresh trial folder; prints its results path.
+fresh() {
+  local d
+  d=$(mktemp -d "$WORK/t.XXXXXX")
+  echo "$d/results"
+}
+
+row() { # fault | provoked by | trials | skid said | valid | identical ("-": not applicable)
+  local lost="nothing"
+  for k in "$5" "$6"; do
+    [ "$k" != "$3/$3" ] && [ "$k" != "-" ] && lost="**see notes**"
+  done
+  echo "| $1 | $2 | $3 | $4 | $5 | $6 | $lost |" >>"$ROWS"
+  log "row: $1: valid $5, identical $6"
+}
+
+# ---------------------------------------------------------------- reference
+REF=$(fresh)
+t0=$(date +%s.%N)
+run "$REF" >/dev/null 2>&1 || { log "the reference run failed"; exit 1; }
+WALL=$(echo "$(date +%s.%N) - $t0" | bc)
+REF_DIGEST=$(digest "$REF")
+log "reference: $REF_DIGEST in ${WALL}s"
+
+# A random moment in (5 %, 95 %) of the reference wall time, in seconds.
+moment() { echo "scale=3; $WALL * (5 + $((RANDOM % 900)) / 10) / 100" | bc; }
+
+# Finishes the run in $1 (resume), then 1 if its digest is the reference's.
+recovered() {
+  run "$1" "${@:2}" >/dev/null 2>&1 && [ "$(digest "$1")" = "$REF_DIGEST" ]
+}
+
+# ---------------------------------------------------------------- signals
+# $1 signal, $2 trials, $3 how many signals per trial, $4 expected exit code
+signals() {
+  local sig=$1 n=$2 times=$3 want=$4 ok_valid=0 ok_same=0 codes="" alive=0
+  for _ in $(seq "$n"); do
+    local r
+    r=$(fresh)
+    run "$r" >"$r.log" 2>&1 &
+    local pid=$!
+    sleep "$(moment)"
+    kill -0 "$pid" 2>/dev/null && alive=$((alive + 1))
+    for _ in $(seq "$times"); do kill -s "$sig" "$pid" 2>/dev/null; done
+    wait "$pid"
+    codes="$codes $?"
+    valid "$r" && ok_valid=$((ok_valid + 1))
+    recovered "$r" && ok_same=$((ok_same + 1))
+  done
+  local said
+  said="exit codes:$(echo "$codes" | tr ' ' '\n' | sort | uniq -c | awk '{printf " %s×%s", $2, $1}'); $alive of $n hit a running process"
+  [ "$want" != "-" ] && said="$said (expected $want or 0 when it had finished)"
+  echo "$said|$ok_valid/$n|$ok_same/$n"
+}
+
+IFS='|' read -r said v s <<<"$(signals KILL "$KILLS" 1 -)"
+row "SIGKILL during a run" "\`kill -9\` at a random moment in 5–95 % of the run (seed $SEED), then the same \`skid run\`" "$KILLS" "$said" "$v" "$s"
+IFS='|' read -r said v s <<<"$(signals TERM "$TERMS" 1 143)"
+row "SIGTERM during a run" "\`kill -TERM\` at a random moment, then the same \`skid run\`" "$TERMS" "$said; prints \`interrupted: resume with …\`" "$v" "$s"
+IFS='|' read -r said v s <<<"$(signals INT "$TRIALS" 2 130)"
+row "a second Ctrl-C" "two SIGINTs back to back at a random moment" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said v s <<<"$(signals USR1 "$TRIALS" 1 138)"
+row "SIGUSR1 (Slurm pre-emption warning)" "\`kill -USR1\` at a random moment" "$TRIALS" "$said" "$v" "$s"
+
+# ---------------------------------------------------------------- full disk
+# A tmpfs of $2 at $1 (created); 0 if it could be mounted.
+small_disk() {
+  mkdir -p "$1" && mount -t tmpfs -o "size=$2" tmpfs "$1" 2>/dev/null
+}
+grow_disk() { mount -o remount,size=200m "$1"; }
+
+said_of() { # log file, pattern → a short excerpt of what skid said
+  grep -o -m1 "$2" "$1" | head -c 160
+}
+
+full_disk() { # where: scratch | results
+  local where=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS
+  for _ in $(seq "$n"); do
+    local r d
+    r=$(fresh)
+    d=$(dirname "$r")
+    if [ "$where" = scratch ]; then
+      # Checkpoints (~760 kB each) do not fit twice in 1.2 MB.
+      small_disk "$d/scratch/results" 1200k || { echo "not run: cannot mount tmpfs|-|-"; return; }
+      run "$r" >"$r.log" 2>&1
+    else
+      # Seed 0's results (~180 kB) fit, a second job's do not.
+      small_disk "$r" 250k || { echo "not run: cannot mount tmpfs|-|-"; return; }
+      run "$r" --seeds 0 >/dev/null 2>&1
+      run "$r" >"$r.log" 2>&1
+    fi
+    local code=$?
+    said="exit $code: $(said_of "$r.log" 'No space left on device[^;]*'); hint: $(said_of "$r.log" 'the disk (or quota) is full')"
+    valid "$r" && ok_valid=$((ok_valid + 1))
+    local disk
+    disk=$([ "$where" = scratch ] && echo "$d/scratch/results" || echo "$r")
+    grow_disk "$disk"
+    recovered "$r" && ok_same=$((ok_same + 1))
+    umount "$disk"
+  done
+  echo "$said|$ok_valid/$n|$ok_same/$n"
+}
+
+IFS='|' read -r said v s <<<"$(full_disk scratch)"
+row "full disk during a checkpoint write" "scratch folder on a 1.2 MB tmpfs; then \`mount -o remount,size=200m\` and the same \`skid run\`" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said v s <<<"$(full_disk results)"
+row "full disk during a result write" "results folder on a 250 kB tmpfs holding seed 0; the next job's publish copy fails; then grow it and rerun" "$TRIALS" "$said" "$v" "$s"
+
+# The same with a file-size limit, which needs no root.
+ulimit_fault() { # limit-kB extra-args...
+  local kb=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS
+  shift
+  for _ in $(seq "$n"); do
+    local r
+    r=$(fresh)
+    run "$r" --seeds 0 >/dev/null 2>&1
+    (trap '' XFSZ; ulimit -f "$kb"; run "$r" "$@" >"$r.log" 2>&1)
+    said="exit $?: $(said_of "$r.log" '[a-z.]*: File too large')"
+    valid "$r" && ok_valid=$((ok_valid + 1))
+    recovered "$r" "$@" && ok_same=$((ok_same + 1))
+  done
+  echo "$said|$ok_valid/$n|$ok_same/$n"
+}
+IFS='|' read -r said v s <<<"$(ulimit_fault 200)"
+row "file-size limit during a checkpoint write" "\`ulimit -f 200\` (kB) after seed 0 finished" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said v s <<<"$(ulimit_fault 80 --checkpoint-every 0)"
+row "file-size limit during a result write" "\`ulimit -f 80\`, no checkpoints: \`params.safetensors\` (93 kB) fails" "$TRIALS" "$said" "$v" "$s"
+
+# ---------------------------------------------------------------- read-only
+read_only() {
+  local ok_valid=0 ok_same=0 said="" n=$TRIALS
+  for _ in $(seq "$n"); do
+    local r
+    r=$(fresh)
+    run "$r" --seeds 0 >/dev/null 2>&1
+    mount --bind "$r" "$r" 2>/dev/null && mount -o remount,bind,ro "$r" ||
+      { echo "not run: cannot bind-mount|-|-"; return; }
+    local t0 t
+    t0=$(date +%s.%N)
+    run "$r" >"$r.log" 2>&1
+    local code=$?
+    t=$(echo "$(date +%s.%N) - $t0" | bc)
+    said="exit $code after ${t:0:4} s, before training: $(said_of "$r.log" 'is not writable: Read-only file system')"
+    valid "$r" && ok_valid=$((ok_valid + 1))
+    umount "$r"
+    recovered "$r" && ok_same=$((ok_same + 1))
+  done
+  echo "$said|$ok_valid/$n|$ok_same/$n"
+}
+IFS='|' read -r said v s <<<"$(read_only)"
+row "read-only results folder" "read-only bind mount of the results folder holding seed 0 (as root \`chmod\` stops nothing); then unmount and rerun" "$TRIALS" "$said" "$v" "$s"
+
+# ---------------------------------------------------------------- corruption
+# Interrupts a run so that checkpoints exist, then damages them with $1.
+corrupt() { # truncate | digit | both
+  local how=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS
+  for _ in $(seq "$n"); do
+    local r
+    r=$(fresh)
+    run "$r" >/dev/null 2>&1 &
+    local pid=$!
+    until compgen -G "$(dirname "$r")/scratch/results/smoke/*/ckpt/checkpoint.prev.json" >/dev/null; do
+      kill -0 $pid 2>/dev/null || break
+      sleep 0.01
+    done
+    kill -TERM $pid
+    wait $pid
+    for c in "$(dirname "$r")"/scratch/results/smoke/*/ckpt/checkpoint.json; do
+      case $how in
+        truncate) truncate -s 50% "$c" ;;
+        digit) sed -i 's/"iteration":\([0-9]\)/"iteration":9\1/' "$c" ;;
+        both) truncate -s 10 "$c"; truncate -s 0 "${c%.json}.prev.json" ;;
+      esac
+    done
+    run "$r" >"$r.log" 2>&1
+    local code=$?
+    said="exit $code; $(said_of "$r.log" 'ignoring checkpoint [^ ]*: [^;]*' | sed 's|/tmp/[^ ]*/||'); then \"$(said_of "$r.log" 'resuming from the previous checkpoint\|no valid checkpoint in [^:]*: the job starts from scratch' | sed 's|/tmp/[^ ]*/||')\""
+    valid "$r" && ok_valid=$((ok_valid + 1))
+    [ $code = 0 ] && [ "$(digest "$r")" = "$REF_DIGEST" ] && ok_same=$((ok_same + 1))
+  done
+  echo "$said|$ok_valid/$n|$ok_same/$n"
+}
+IFS='|' read -r said v s <<<"$(corrupt truncate)"
+row "truncated checkpoint" "SIGTERM once two checkpoints exist, \`truncate -s 50%\` the newest of each job, resume" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said v s <<<"$(corrupt digit)"
+row "corrupted checkpoint (valid JSON)" "one digit of \`iteration\` changed in the newest checkpoint of each job, resume" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said v s <<<"$(corrupt both)"
+row "both checkpoints corrupted" "newest truncated to 10 bytes, previous to 0, resume" "$TRIALS" "$said" "$v" "$s"
+
+truncated_csv() {
+  local ok_valid=0 ok_same=0 said="" n=$TRIALS
+  for _ in $(seq "$n"); do
+    local r victim
+    r=$(fresh)
+    run "$r" >/dev/null 2>&1
+    victim=$(find "$r/smoke" -name curve.csv | sort | head -1)
+    truncate -s 50% "$victim"
+    local v c
+    "$SKID" verify --results "$r" >"$r.verify" 2>&1
+    v=$?
+    "$SKID" collect "$SPEC" --results "$r" >"$r.collect" 2>&1
+    c=$?
+    said="verify exit $v: \`$(grep -o -m1 'CHANGED' "$r.verify")\` the file; collect exit $c: $(said_of "$r.collect" 'differs from SHA256SUMS (truncated or changed)'), writes no table"
+    # Found by both, and no table written: the damage is reported, not spread.
+    [ $v = 1 ] && [ $c = 1 ] && [ ! -e "$r/smoke/runs.csv" ] && ok_valid=$((ok_valid + 1))
+    rm -rf "$(dirname "$victim")"
+    recovered "$r" && ok_same=$((ok_same + 1))
+  done
+  echo "$said|$ok_valid/$n|$ok_same/$n"
+}
+IFS='|' read -r said v s <<<"$(truncated_csv)"
+row "truncated CSV in results/" "\`truncate -s 50%\` one job's \`curve.csv\`; \`skid verify\`, \`skid collect\`; then delete that job folder and rerun" "$TRIALS" "$said (column 5: found by both)" "$v" "$s"
+
+# ---------------------------------------------------------------- NaN
+nan_job() {
+  local ok_valid=0 ok_same=0 said="" n=$TRIALS
+  for _ in $(seq "$n"); do
+    local r
+    r=$(fresh)
+    SKID_TEST_INJECT_NAN_AT=$((50 + RANDOM % 150)):kl_d run "$r" >"$r.log" 2>&1
+    local code=$? c
+    "$SKID" collect "$SPEC" --results "$r" >"$r.collect" 2>&1
+    c=$?
+    said="exit $code: $(said_of "$r.log" 'training iteration [0-9]*: the KL_d term became NaN') (with the job id); collect exit $c: \"$(said_of "$r.collect" '[0-9] failed')\""
+    [ -z "$(ls "$r/smoke")" ] && valid "$r" && ok_valid=$((ok_valid + 1))
+    recovered "$r" && ok_same=$((ok_same + 1))
+  done
+  echo "$said|$ok_valid/$n|$ok_same/$n"
+}
+IFS='|' read -r said v s <<<"$(nan_job)"
+row "NaN in a job" "test-only hook \`SKID_TEST_INJECT_NAN_AT=<random 50–199>:kl_d\`; then rerun without it" "$TRIALS" "$said" "$v" "$s"
+
+nan_data() {
+  local d out
+  d=$(mktemp -d "$WORK/t.XXXXXX")
+  printf 'demo,t,x\na,0,0.0\na,1,0.5\na,2,NaN\nb,0,1\nb,1,2\nb,2,3\n' >"$d/bad.csv"
+  "$SKID" train --data-csv "$d/bad.csv" --out "$d/out" >"$d/log" 2>&1
+  local code=$?
+  out="exit $code: \"$(said_of "$d/log" 'row [0-9]*, column [0-9]* ([^)]*): [^;]*')\""
+  local ok=0
+  [ $code = 1 ] && [ ! -e "$d/out/summary.json" ] && ok=1
+  echo "$out|$ok/1|-"
+}
+IFS='|' read -r said v s <<<"$(nan_data)"
+row "NaN in input data" "a recordings CSV with \`NaN\` in row 4, \`skid train --data-csv\`" 1 "$said; nothing trained" "$v" "$s"
+
+# ---------------------------------------------------------------- concurrency
+concurrent() { # how many runs at once
+  local k=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS ran_all=""
+  for _ in $(seq "$n"); do
+    local r pids=() ran=0
+    r=$(fresh)
+    for i in $(seq "$k"); do
+      "$SKID" run "$SPEC" --jobs 1 --checkpoint-every 20 --results "$r" >"$r.$i.log" 2>&1 &
+      pids+=($!)
+    done
+    local fails=0
+    for p in "${pids[@]}"; do wait "$p" || fails=$((fails + 1)); done
+    for i in $(seq "$k"); do
+      ran=$((ran + $(grep -o 'smoke: [0-9]* ran' "$r.$i.log" | grep -o '[0-9]*' | head -1)))
+    done
+    ran_all="$ran_all $ran"
+    valid "$r" && [ $fails = 0 ] && ok_valid=$((ok_valid + 1))
+    [ "$(digest "$r")" = "$REF_DIGEST" ] && [ $ran = 3 ] && ok_same=$((ok_same + 1))
+  done
+  echo "jobs trained per trial (3 = each once):$ran_all; all exit 0|$ok_valid/$n|$ok_same/$n"
+}
+IFS='|' read -r said v s <<<"$(concurrent 2)"
+row "two concurrent \`skid run\`s" "2 × \`skid run smoke.yaml --jobs 1\` on one folder at once" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said v s <<<"$(concurrent 3)"
+row "three concurrent \`skid run\`s" "3 × the same at once" "$TRIALS" "$said" "$v" "$s"
+
+# ---------------------------------------------------------------- table
+{
+  echo "Run of \`scripts/faults.sh\` on $(date -u '+%Y-%m-%d %H:%M UTC'), commit \`$(git rev-parse --short HEAD)\`$(git diff --quiet HEAD -- src || echo ' (with uncommitted changes in src/)'), random seed $SEED, $(nproc) cores."
+  echo "Undisturbed reference: \`skid run experiments/smoke.yaml --jobs 2 --checkpoint-every 20\`, ${WALL:0:4} s, result digest \`$REF_DIGEST\` (SHA-256 over every stored file but \`job.yaml\`, \`SHA256SUMS\` included)."
+  echo
+  echo "| fault | provoked by | trials | what skid said | stored files valid after the fault | results identical to the undisturbed run after recovery | lost |"
+  echo "|---|---|---|---|---|---|---|"
+  cat "$ROWS"
+} >"$WORK/table.md"
+cat "$WORK/table.md"
+
+if [ $WRITE_DOC = 1 ]; then
+  python3 - "$DOC" "$WORK/table.md" <<'EOF'
+import sys
+doc, table = sys.argv[1], open(sys.argv[2]).read()
+text = open(doc).read()
+begin, end = "<!-- faults:begin -->\n", "<!-- faults:end -->"
+a, b = text.index(begin) + len(begin), text.index(end)
+open(doc, "w").write(text[:a] + table + text[b:])
+EOF
+  log "table written to $DOC"
+fi
