@@ -52,11 +52,14 @@ valid() {
   "$SKID" verify --results "$1" >/dev/null 2>&1
 }
 
-run() { # results-dir [extra args...]
-  local r=$1
+run() { # results-dir [extra args...]; --checkpoint-every 20 unless given
+  local r=$1 every=(--checkpoint-every 20)
   shift
-  "$SKID" run "$SPEC" --jobs 2 --checkpoint-every 20 --results "$r" "$@"
+  [[ " $* " == *" --checkpoint-every "* ]] && every=()
+  "$SKID" run "$SPEC" --jobs 2 "${every[@]}" --results "$r" "$@"
 }
+
+half() { truncate -s $(($(stat -c %s "$1") / 2)) "$1"; } # cut a file in half
 
 # A fresh trial folder; prints its results path.
 fresh() {
@@ -93,7 +96,7 @@ recovered() {
 # ---------------------------------------------------------------- signals
 # $1 signal, $2 trials, $3 how many signals per trial, $4 expected exit code
 signals() {
-  local sig=$1 n=$2 times=$3 want=$4 ok_valid=0 ok_same=0 codes="" alive=0
+  local sig=$1 n=$2 times=$3 want=$4 ok_valid=0 ok_same=0 codes=() alive=0 clean=0
   for _ in $(seq "$n"); do
     local r
     r=$(fresh)
@@ -103,20 +106,21 @@ signals() {
     kill -0 "$pid" 2>/dev/null && alive=$((alive + 1))
     for _ in $(seq "$times"); do kill -s "$sig" "$pid" 2>/dev/null; done
     wait "$pid"
-    codes="$codes $?"
+    codes+=($?)
+    grep -q 'interrupted: resume with `skid run' "$r.log" && clean=$((clean + 1))
     valid "$r" && ok_valid=$((ok_valid + 1))
     recovered "$r" && ok_same=$((ok_same + 1))
   done
   local said
-  said="exit codes:$(echo "$codes" | tr ' ' '\n' | sort | uniq -c | awk '{printf " %s×%s", $2, $1}'); $alive of $n hit a running process"
-  [ "$want" != "-" ] && said="$said (expected $want or 0 when it had finished)"
+  said="exit codes:$(printf '%s\n' "${codes[@]}" | sort | uniq -c | awk '{printf " %s ×%s", $2, $1}'); $alive of $n hit a running process"
+  [ "$want" != "-" ] && said="$said; $clean stopped cleanly (checkpoint, \`interrupted: resume with …\`, exit $want)"
   echo "$said|$ok_valid/$n|$ok_same/$n"
 }
 
 IFS='|' read -r said v s <<<"$(signals KILL "$KILLS" 1 -)"
 row "SIGKILL during a run" "\`kill -9\` at a random moment in 5–95 % of the run (seed $SEED), then the same \`skid run\`" "$KILLS" "$said" "$v" "$s"
 IFS='|' read -r said v s <<<"$(signals TERM "$TERMS" 1 143)"
-row "SIGTERM during a run" "\`kill -TERM\` at a random moment, then the same \`skid run\`" "$TERMS" "$said; prints \`interrupted: resume with …\`" "$v" "$s"
+row "SIGTERM during a run" "\`kill -TERM\` at a random moment, then the same \`skid run\`" "$TERMS" "$said" "$v" "$s"
 IFS='|' read -r said v s <<<"$(signals INT "$TRIALS" 2 130)"
 row "a second Ctrl-C" "two SIGINTs back to back at a random moment" "$TRIALS" "$said" "$v" "$s"
 IFS='|' read -r said v s <<<"$(signals USR1 "$TRIALS" 1 138)"
@@ -227,7 +231,7 @@ corrupt() { # truncate | digit | both
     wait $pid
     for c in "$(dirname "$r")"/scratch/results/smoke/*/ckpt/checkpoint.json; do
       case $how in
-        truncate) truncate -s 50% "$c" ;;
+        truncate) half "$c" ;;
         digit) sed -i 's/"iteration":\([0-9]\)/"iteration":9\1/' "$c" ;;
         both) truncate -s 10 "$c"; truncate -s 0 "${c%.json}.prev.json" ;;
       esac
@@ -241,7 +245,7 @@ corrupt() { # truncate | digit | both
   echo "$said|$ok_valid/$n|$ok_same/$n"
 }
 IFS='|' read -r said v s <<<"$(corrupt truncate)"
-row "truncated checkpoint" "SIGTERM once two checkpoints exist, \`truncate -s 50%\` the newest of each job, resume" "$TRIALS" "$said" "$v" "$s"
+row "truncated checkpoint" "SIGTERM once two checkpoints exist, cut the newest of each job, resume" "$TRIALS" "$said" "$v" "$s"
 IFS='|' read -r said v s <<<"$(corrupt digit)"
 row "corrupted checkpoint (valid JSON)" "one digit of \`iteration\` changed in the newest checkpoint of each job, resume" "$TRIALS" "$said" "$v" "$s"
 IFS='|' read -r said v s <<<"$(corrupt both)"
@@ -254,7 +258,7 @@ truncated_csv() {
     r=$(fresh)
     run "$r" >/dev/null 2>&1
     victim=$(find "$r/smoke" -name curve.csv | sort | head -1)
-    truncate -s 50% "$victim"
+    half "$victim"
     local v c
     "$SKID" verify --results "$r" >"$r.verify" 2>&1
     v=$?
@@ -269,7 +273,7 @@ truncated_csv() {
   echo "$said|$ok_valid/$n|$ok_same/$n"
 }
 IFS='|' read -r said v s <<<"$(truncated_csv)"
-row "truncated CSV in results/" "\`truncate -s 50%\` one job's \`curve.csv\`; \`skid verify\`, \`skid collect\`; then delete that job folder and rerun" "$TRIALS" "$said (column 5: found by both)" "$v" "$s"
+row "truncated CSV in results/" "cut one job's \`curve.csv\` in half; \`skid verify\`, \`skid collect\`; then delete that job folder and rerun" "$TRIALS" "$said (column 5: found by both)" "$v" "$s"
 
 # ---------------------------------------------------------------- NaN
 nan_job() {

@@ -131,8 +131,9 @@ fn plan_options(select: &Selection, shard: Option<Shard>) -> PlanOptions {
 }
 
 fn run_spec(a: &RunArgs) -> anyhow::Result<()> {
-    let plan = load_plan(&a.spec, &plan_options(&a.select, a.shard))?;
+    // First, so that even a signal during planning stops cleanly.
     interrupt::install().context("installing the signal handlers")?;
+    let plan = load_plan(&a.spec, &plan_options(&a.select, a.shard))?;
     let layout = layout(&a.place);
     let settings = settings(a.jobs);
     let shard = a.shard.map_or(String::new(), |s| format!(" (shard {s})"));
