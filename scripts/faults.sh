@@ -22,8 +22,13 @@ DOC=docs/reliability.md
 WRITE_DOC=1
 [ "${1:-}" = "--no-doc" ] && WRITE_DOC=0
 
-cargo build --release --locked --quiet || exit 1
-SKID=$PWD/target/release/skid
+# SKID_BIN: a skid binary built before (the build is skipped).
+if [ -n "${SKID_BIN:-}" ]; then
+  SKID=$SKID_BIN
+else
+  cargo build --release --locked --quiet || exit 1
+  SKID=$PWD/target/release/skid
+fi
 SPEC=$PWD/experiments/smoke.yaml
 WORK=$(mktemp -d /tmp/skid-faults.XXXXXX)
 # Every mount the campaign made lies under $WORK; deepest first.
@@ -336,7 +341,9 @@ row "three concurrent \`skid run\`s" "3 × the same at once" "$TRIALS" "$said" "
 
 # ---------------------------------------------------------------- table
 {
-  echo "Run of \`scripts/faults.sh\` on $(date -u '+%Y-%m-%d %H:%M UTC'), commit \`$(git rev-parse --short HEAD)\`$(git diff --quiet HEAD -- src || echo ' (with uncommitted changes in src/)'), random seed $SEED, $(nproc) cores."
+  # SKID_BIN_COMMIT: the commit whose sources SKID_BIN was built from.
+  built=${SKID_BIN_COMMIT:-$(git rev-parse --short HEAD)}
+  echo "Run of \`scripts/faults.sh\` on $(date -u '+%Y-%m-%d %H:%M UTC'); skid built from the sources of commit \`$built\`; KILLS=$KILLS TERMS=$TERMS TRIALS=$TRIALS, random seed $SEED; $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) at the end."
   echo "Undisturbed reference: \`skid run experiments/smoke.yaml --jobs 2 --checkpoint-every 20\`, ${WALL:0:4} s, result digest \`$REF_DIGEST\` (SHA-256 over every stored file but \`job.yaml\`, \`SHA256SUMS\` included)."
   echo
   echo "| fault | provoked by | trials | what skid said | stored files valid after the fault | results identical to the undisturbed run after recovery | lost |"

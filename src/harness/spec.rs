@@ -163,13 +163,15 @@ impl Spec {
             }
         }
         eval_every(&root, &mut base, &mut set_at)?;
+        let (seeds, sweep) = (seeds(&root)?, sweep(&root, &base)?);
+        check_size(&root, &seeds, &sweep)?;
         Ok(Spec {
             name,
             path: path.to_path_buf(),
             description: description(&root)?,
             dataset,
-            seeds: seeds(&root)?,
-            sweep: sweep(&root, &base)?,
+            seeds,
+            sweep,
             preset,
             base,
             set_at,
@@ -424,10 +426,40 @@ fn eval_every(root: &Node, base: &mut J, set_at: &mut Vec<(String, Loc)>) -> Res
     Ok(())
 }
 
+/// The most jobs a spec may expand into. Far above any study here (the
+/// largest has 60); it keeps a typo like `seeds: 1000000000` from exhausting
+/// memory while the plan is built (found by the `spec_parser` fuzz target).
+pub const MAX_JOBS: u64 = 100_000;
+
+/// Fails if sweep points × seeds is more than [`MAX_JOBS`], before any job is built.
+fn check_size(root: &Node, seeds: &[u64], sweep: &[Axis]) -> Result<(), Problem> {
+    let jobs = sweep.iter().try_fold(seeds.len() as u64, |n, a| {
+        n.checked_mul(a.values.len() as u64)
+    });
+    match jobs {
+        Some(n) if n <= MAX_JOBS => Ok(()),
+        _ => Err(problem(
+            root.get("sweep").map_or(root.loc, |(_, n)| n.loc),
+            "sweep",
+            format!(
+                "the sweep times the seeds makes more than the {MAX_JOBS} jobs a spec may run; \
+                 split the study into several specs"
+            ),
+        )),
+    }
+}
+
 fn seeds(root: &Node) -> Result<Vec<u64>, Problem> {
     let node = required(root, "seeds")?;
     match &node.value {
-        Value::Int(_) => Ok((0..positive_int(node, "seeds", "the number of seeds")?).collect()),
+        Value::Int(_) => match positive_int(node, "seeds", "the number of seeds")? {
+            n if n > MAX_JOBS => Err(problem(
+                node.loc,
+                "seeds",
+                format!("{n} seeds is more than the {MAX_JOBS} jobs a spec may run; split the study into several specs"),
+            )),
+            n => Ok((0..n).collect()),
+        },
         Value::Seq(items) if items.is_empty() => Err(problem(
             node.loc,
             "seeds",

@@ -24,6 +24,9 @@ pub(crate) const MALFORMED: &[(&str, &str, &str, &str)] = &[
     ("negative batch", "dataset: synthetic-1d\nseeds: 3\ntrain: {batch: -4}\n", "bad.yaml:3:16: `train.batch`", "-4 is not allowed: expected a non-negative integer"),
     ("negative seed count", "dataset: synthetic-1d\nseeds: -3\n", "bad.yaml:2:8: `seeds`", "-3 is not allowed: the number of seeds must be a positive integer"),
     ("zero seed count", "dataset: synthetic-1d\nseeds: 0\n", "bad.yaml:2:8: `seeds`", "0 is not allowed"),
+    // Regression: a huge count exhausted memory while the plan was built.
+    ("huge seed count", "dataset: synthetic-1d\nseeds: 100000000000\n", "bad.yaml:2:8: `seeds`", "100000000000 seeds is more than the 100000 jobs a spec may run"),
+    ("huge sweep", "dataset: synthetic-1d\nseeds: 1000\nsweep:\n  model.skills: [2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 59, 60, 61, 62, 63, 64, 65, 66, 67, 68, 69, 70, 71, 72, 73, 74, 75, 76, 77, 78, 79, 80, 81, 82, 83, 84, 85, 86, 87, 88, 89, 90, 91, 92, 93, 94, 95, 96, 97, 98, 99, 100, 101, 102]\n", "bad.yaml:4:3: `sweep`", "makes more than the 100000 jobs"),
     ("empty seed list", "dataset: synthetic-1d\nseeds: []\n", "bad.yaml:2:8: `seeds`", "an empty list runs nothing"),
     ("repeated seed index", "dataset: synthetic-1d\nseeds: [0, 2, 0]\n", "bad.yaml:2:15: `seeds`", "seed index 0 is listed twice"),
     ("zero iterations", "dataset: synthetic-1d\nseeds: 3\ntrain:\n  iterations: 0\n", "bad.yaml:4:15: `train.iterations`", "0 is not allowed: train for at least 1 iteration"),
