@@ -9,6 +9,7 @@ use anyhow::{bail, Context};
 
 use super::slurm;
 use crate::harness::executor::Trainer;
+use crate::harness::interrupt;
 use crate::harness::rerun::{rerun, Tolerances, Verdict};
 use crate::harness::{
     hashes, load_plan, progress::label, run::run_plan, Layout, Plan, PlanOptions, SeedRange,
@@ -177,6 +178,8 @@ pub(super) fn plan_options(select: &Selection, shard: Option<Shard>) -> PlanOpti
 }
 
 fn run_spec(a: &RunArgs) -> anyhow::Result<()> {
+    // First, so that even a signal during planning stops cleanly.
+    interrupt::install().context("installing the signal handlers")?;
     let plan = load_plan(&a.spec, &plan_options(&a.select, a.shard))?;
     let layout = layout(&a.place);
     let settings = settings(a.jobs);
@@ -202,17 +205,28 @@ pub(super) fn run_and_report(
     let start = Instant::now();
     let report = run_plan(plan, layout, &Trainer { checkpoint_every }, settings)?;
     eprintln!(
-        "{}: {} ran, {} already done, {} failed in {:.1} s",
+        "{}: {} ran, {} already done, {} failed{} in {:.1} s",
         plan.spec,
         report.ran.len(),
         report.skipped.len(),
         report.failed.len(),
+        stop_counts(&report),
         start.elapsed().as_secs_f64()
     );
+    for (id, e) in &report.failed {
+        eprintln!("  failed {id}: {e}");
+    }
+    if let Some(sig) = report.signal {
+        eprintln!(
+            "interrupted by {}: {} running job(s) checkpointed and marked interrupted, {} not started",
+            interrupt::name(sig),
+            report.interrupted.len(),
+            report.not_started.len()
+        );
+        eprintln!("interrupted: resume with `{}`", resume_command());
+        std::process::exit(interrupt::exit_code(sig));
+    }
     if !report.failed.is_empty() {
-        for (id, e) in &report.failed {
-            eprintln!("  failed {id}: {e}");
-        }
         bail!(
             "{} of {} jobs failed; rerun the same command to retry them (finished jobs are kept)",
             report.failed.len(),
@@ -220,6 +234,33 @@ pub(super) fn run_and_report(
         );
     }
     Ok(())
+}
+
+/// ", 2 interrupted, 1 not started" after a stop signal, else nothing.
+fn stop_counts(r: &crate::harness::Report) -> String {
+    match r.signal {
+        Some(_) => format!(
+            ", {} interrupted, {} not started",
+            r.interrupted.len(),
+            r.not_started.len()
+        ),
+        None => String::new(),
+    }
+}
+
+/// This command line again, as `skid ...`, to paste after an interruption.
+fn resume_command() -> String {
+    let words = std::env::args().skip(1).map(|a| {
+        if a.is_empty() || a.contains(|c: char| c.is_whitespace() || "'\"$`\\".contains(c)) {
+            format!("'{}'", a.replace('\'', "'\\''"))
+        } else {
+            a
+        }
+    });
+    std::iter::once("skid".to_string())
+        .chain(words)
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn collect(a: &CollectArgs) -> anyhow::Result<()> {
@@ -252,7 +293,7 @@ fn write_tables(plan: &Plan, layout: &Layout, start: Instant) -> anyhow::Result<
     let tables = tables::collect(plan, layout)?;
     let paths = tables::write_tables(&tables, &plan.spec, layout)?;
     eprintln!(
-        "{}: {} runs, {} curve rows ({} planned jobs not finished) in {:.2} s -> {}",
+        "{}: {} runs, {} curve rows ({} planned jobs not finished, not collected) in {:.2} s -> {}",
         plan.spec,
         tables.runs.height(),
         tables.curves.height(),
@@ -264,7 +305,22 @@ fn write_tables(plan: &Plan, layout: &Layout, start: Instant) -> anyhow::Result<
             .collect::<Vec<_>>()
             .join(", ")
     );
+    report_unfinished(&tables.unfinished);
     Ok(())
+}
+
+/// The unfinished jobs by kind, and each failed or interrupted one with its reason.
+fn report_unfinished(unfinished: &[(String, crate::harness::status::Unfinished)]) {
+    use crate::harness::status::Unfinished as U;
+    if unfinished.is_empty() {
+        return;
+    }
+    eprintln!("  not collected: {}", tables::count_kinds(unfinished));
+    for (id, u) in unfinished {
+        if let U::Failed(why) | U::Interrupted(why) = u {
+            eprintln!("  {} {id}: {why}", u.kind());
+        }
+    }
 }
 
 fn verify(results: &Path) -> anyhow::Result<()> {

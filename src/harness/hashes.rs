@@ -91,6 +91,21 @@ pub fn record_as(results: &Path, lock: &Path, files: &[(PathBuf, PathBuf)]) -> i
     for (stored, now) in files.iter().filter(|(s, _)| covered(s)) {
         sums.insert(relative(results, stored), hash_file(now)?);
     }
+    write_sums(results, &sums)
+}
+
+/// Removes the entries of `files` (stored paths under `results`): the undo of
+/// [`record_as`] for a job whose folder could not be published after all.
+pub fn forget(results: &Path, lock: &Path, files: &[PathBuf]) -> io::Result<()> {
+    let _held = JobLock::acquire(lock)?;
+    let mut sums = read_sums(results)?;
+    for f in files {
+        sums.remove(&relative(results, f));
+    }
+    write_sums(results, &sums)
+}
+
+fn write_sums(results: &Path, sums: &BTreeMap<String, String>) -> io::Result<()> {
     let text: String = sums
         .iter()
         .map(|(name, digest)| format!("{digest}  {name}\n"))
@@ -106,6 +121,25 @@ pub fn covered_files(dir: &Path) -> io::Result<Vec<PathBuf>> {
     walk(dir, &mut files)?;
     files.sort();
     Ok(files)
+}
+
+/// The files of `dir` (one level) that do not match `results/SHA256SUMS`, each
+/// with what is wrong: a truncated or changed file, or one SHA256SUMS lacks.
+/// `skid collect` reads no job that has one.
+pub fn mismatches(results: &Path, dir: &Path) -> io::Result<Vec<(String, &'static str)>> {
+    let sums = read_sums(results)?;
+    let mut bad = Vec::new();
+    for file in covered_files(dir)? {
+        let name = relative(results, &file);
+        match sums.get(&name) {
+            None => bad.push((name, "not listed in SHA256SUMS")),
+            Some(d) if *d != hash_file(&file)? => {
+                bad.push((name, "differs from SHA256SUMS (truncated or changed)"))
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(bad)
 }
 
 /// What `skid verify` found.
