@@ -4,10 +4,10 @@
 //! (C) train and test log-likelihood bands per S; (D) the bands of the
 //! continuous-learning runs, dashed lines where skills were added.
 //!
-//! Continuous learning (spec `continuous`) is read through a contract its trainer
-//! has yet to write (docs/figures.md): a `shown_skills` column in `curve.csv`, and
-//! per-phase outputs in `phase-<k>/` of a job folder. Without them B shows the
-//! job's final outputs and D has no phase lines.
+//! Continuous learning (spec `continuous`) is read through the contract of
+//! docs/figures.md: a `shown_skills` column in `curve.csv`, and per-phase
+//! outputs in `phase-<k>/` of a job folder. Without them B shows the job's
+//! final outputs and D has no phase lines.
 
 use std::path::Path;
 
@@ -127,6 +127,7 @@ fn phase_columns(r: &SpecResults) -> Result<Vec<Column>, FigureError> {
     let best = r.best_job()?;
     let dir = r.dir.join(&best);
     let phases = phase_dirs(&dir);
+    let shown = shown_per_phase(r);
     if phases.is_empty() {
         return Ok(vec![Column {
             title: format!("end of training · run {} (no phase outputs)", short(&best)),
@@ -136,13 +137,19 @@ fn phase_columns(r: &SpecResults) -> Result<Vec<Column>, FigureError> {
     }
     phases
         .iter()
-        .map(|p| {
+        .enumerate()
+        .map(|(k, p)| {
             let job = JobFiles::load(p)?;
             let name = p
                 .file_name()
                 .map_or_else(String::new, |n| n.to_string_lossy().replace('-', " "));
+            // The narrow panel has room for one count: shown if known, else used.
+            let count = shown.get(k).map_or_else(
+                || format!("{} used", used_skills(&job)),
+                |n| format!("{n} skills shown"),
+            );
             Ok(Column {
-                title: format!("{name}: {} skills", used_skills(&job)),
+                title: format!("{name}: {count}"),
                 job,
                 bands: None,
             })
@@ -174,6 +181,19 @@ fn used_skills(job: &JobFiles) -> usize {
     used.sort_unstable();
     used.dedup();
     used.len()
+}
+
+/// The number of skills shown in each phase, in order: the distinct values of `shown_skills`.
+fn shown_per_phase(r: &SpecResults) -> Vec<u64> {
+    let mut v: Vec<u64> = f64s(&r.curves, SHOWN)
+        .unwrap_or_default()
+        .into_iter()
+        .filter(|x| x.is_finite())
+        .map(|x| x as u64)
+        .collect();
+    v.sort_unstable();
+    v.dedup();
+    v
 }
 
 /// Iterations at which `shown_skills` grows, in any run (empty without the column).
