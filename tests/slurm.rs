@@ -1,6 +1,7 @@
 //! `skid slurm` on a real one-node Slurm cluster: experiments/smoke.yaml as a
-//! 3-task array throttled to 2 (`%2`), one task cancelled (`scancel`) and one
-//! requeued (`scontrol requeue`) mid-run, the cancelled one resubmitted with the
+//! 3-task array throttled to 2 (`%2`), one task cancelled (`scancel`), one sent
+//! the time-limit warning (USR1: it requeues itself) and one requeued
+//! (`scontrol requeue`) mid-run, the cancelled one resubmitted with the
 //! command `skid collect` prints; then the results must be bit-identical to a
 //! local `skid run`, and a second submission must schedule nothing.
 //!
@@ -306,9 +307,18 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
         "%2 holds task 2 back: {q:?}"
     );
 
-    // Task 0 is cancelled for good; task 1 is requeued and resumes by itself.
+    // Task 0 is cancelled for good. Task 1 gets the time-limit warning of
+    // `--signal=B:USR1@60` (sent now): it checkpoints and requeues itself.
+    // Task 2, which then starts, is requeued by Slurm as a pre-emption would.
     cluster.run("scancel", &[&format!("{job}_0")]);
-    cluster.run("scontrol", &["requeue", &format!("{job}_1")]);
+    cluster.run(
+        "scancel",
+        &["--signal=USR1", "--batch", &format!("{job}_1")],
+    );
+    wait_for(Duration::from_secs(60), "task 2 checkpoints", || {
+        has_checkpoint(&scratch, &ids[2])
+    });
+    cluster.run("scontrol", &["requeue", &format!("{job}_2")]);
     cluster.wait_empty(&job);
     let states = cluster.states(&job);
     say!("array {job} after it ended (task, state, restarts): {states:?}");
@@ -317,7 +327,7 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
         [
             ("0".into(), "CANCELLED".into(), "0".into()),
             ("1".into(), "COMPLETED".into(), "1".into()),
-            ("2".into(), "COMPLETED".into(), "0".into())
+            ("2".into(), "COMPLETED".into(), "1".into())
         ]
     );
 
@@ -336,16 +346,18 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
     cluster.wait_empty(&again);
     say!("resubmitted array {again}: {:?}", cluster.states(&again));
 
-    // Bit-identical to the local run; the interrupted jobs really resumed.
+    // Bit-identical to the local run; every interrupted job really resumed.
     assert_eq!(job_files(&shared), job_files(&local));
     for (i, id) in ids.iter().enumerate() {
         let record = fs::read_to_string(shared.join("smoke").join(id).join("job.yaml")).unwrap();
-        assert_eq!(
-            record.contains("resumed: true"),
-            i < 2,
-            "job {i}:\n{record}"
-        );
+        assert!(record.contains("resumed: true"), "job {i}:\n{record}");
     }
+    let log1 = fs::read_to_string(plan_dir.join("logs").join(format!("{}.log", ids[1]))).unwrap();
+    assert!(
+        log1.contains("interrupted by SIGUSR1")
+            && log1.contains("slurm: asking Slurm to requeue job"),
+        "task 1 checkpointed and requeued itself:\n{log1}"
+    );
     let log = fs::read_to_string(plan_dir.join("logs").join(format!("{}.log", ids[0]))).unwrap();
     assert_eq!(log.matches("== task ").count(), 2, "{log}");
     let verified = cluster

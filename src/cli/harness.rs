@@ -191,16 +191,19 @@ fn run_spec(a: &RunArgs) -> anyhow::Result<()> {
         settings.threads,
         layout.spec_dir(&plan.spec).display()
     );
-    run_and_report(&plan, &layout, a.checkpoint_every, &settings)
+    run_and_report(&plan, &layout, a.checkpoint_every, &settings, &|_| {})
 }
 
 /// Runs a plan's jobs, prints what happened, and fails if any job failed.
 /// `skid run` and `skid run-one` share it.
+/// Runs the plan and reports; after a stop signal, calls `on_stop(signal)` once
+/// every running job is checkpointed, then exits with 128 + signal.
 pub(super) fn run_and_report(
     plan: &Plan,
     layout: &Layout,
     checkpoint_every: u64,
     settings: &Settings,
+    on_stop: &dyn Fn(i32),
 ) -> anyhow::Result<()> {
     let start = Instant::now();
     let report = run_plan(plan, layout, &Trainer { checkpoint_every }, settings)?;
@@ -224,6 +227,7 @@ pub(super) fn run_and_report(
             report.not_started.len()
         );
         eprintln!("interrupted: resume with `{}`", resume_command());
+        on_stop(sig);
         std::process::exit(interrupt::exit_code(sig));
     }
     if !report.failed.is_empty() {

@@ -110,6 +110,8 @@ fn absolute_layout(l: &Layout) -> anyhow::Result<Layout> {
 
 /// Runs the one job on line `--index` of the manifest, through `run_plan` like `skid run`.
 pub fn run_one(a: &RunOneArgs) -> anyhow::Result<()> {
+    // SIGTERM (pre-emption, scancel) and USR1 (time limit) checkpoint and stop.
+    crate::harness::interrupt::install().context("installing the signal handlers")?;
     let m = Manifest::load(&a.manifest)?;
     let job = m
         .job(a.index)
@@ -129,7 +131,36 @@ pub fn run_one(a: &RunOneArgs) -> anyhow::Result<()> {
         threads: 1,
         show_progress: false,
     };
-    run_and_report(&plan, &m.layout(), m.checkpoint_every, &settings)
+    run_and_report(
+        &plan,
+        &m.layout(),
+        m.checkpoint_every,
+        &settings,
+        &requeue_on_time_limit,
+    )
+}
+
+/// SIGUSR1 is the batch script's `--signal=B:USR1@60`: the time limit is near.
+/// Slurm requeues a pre-empted task by itself, but one that stops for its time
+/// limit only if asked, so the task asks for itself (after its checkpoint).
+fn requeue_on_time_limit(signal: i32) {
+    if signal != signal_hook::consts::SIGUSR1 {
+        return;
+    }
+    let Ok(id) = std::env::var("SLURM_JOB_ID") else {
+        return;
+    };
+    // Said first: the requeue makes Slurm signal this task again, and a second
+    // signal ends it at once (the checkpoint is written by now).
+    eprintln!("slurm: asking Slurm to requeue job {id}; it resumes from its checkpoint");
+    match std::process::Command::new("scontrol")
+        .args(["requeue", &id])
+        .status()
+    {
+        Ok(s) if s.success() => {}
+        Ok(s) => eprintln!("slurm: `scontrol requeue {id}` failed ({s}); resubmit with the command `skid collect` prints"),
+        Err(e) => eprintln!("slurm: could not run `scontrol requeue {id}`: {e}; resubmit with the command `skid collect` prints"),
+    }
 }
 
 /// After `skid collect`: the newest plan's tasks whose job did not finish, and
