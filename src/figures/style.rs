@@ -173,7 +173,7 @@ pub fn chart<'a, DB: DrawingBackend>(
 ) -> Result<Chart<'a, DB>, DrawError> {
     let mut b = ChartBuilder::on(area);
     b.margin(8)
-        .margin_right(16)
+        .margin_right(28)
         .x_label_area_size(if axes.x_desc.is_empty() { 30 } else { 56 })
         .y_label_area_size(if axes.y_desc.is_empty() { 76 } else { 106 });
     if let Some(t) = axes.title {
@@ -289,11 +289,23 @@ pub fn heading<DB: DrawingBackend>(area: &Area<DB>, title: &str, note: &str, lef
         )?;
     }
     let w = area.estimate_text_size(title, &font(size::ROW))?.0 as i32;
+    let style = font(size::CAPTION).color(&MUTED);
+    // A note too wide for the panel loses its leading " · " parts (the spec
+    // name comes first, and the caption line repeats it).
+    let room = area.dim_in_pixel().0 as i32 - (left + w + 18) - 8;
+    let parts: Vec<&str> = note.split(" · ").collect();
+    let mut shown = note.to_string();
+    for k in 0..parts.len() {
+        shown = parts[k..].join(" · ");
+        if area.estimate_text_size(&shown, &style)?.0 as i32 <= room {
+            break;
+        }
+    }
     text(
         area,
-        note,
+        &shown,
         (left + w + 18, y),
-        font(size::CAPTION).color(&MUTED),
+        style,
         (HPos::Left, VPos::Center),
     )
 }
