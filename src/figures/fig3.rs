@@ -149,7 +149,12 @@ pub fn short(id: &str) -> &str {
 fn row_panels<DB: DrawingBackend>(left: &Area<DB>, right: &Area<DB>, job: &JobFiles) -> Plot {
     let shown = pick(&job.trajectories, SHOWN);
     for (i, (panel, tr)) in left.split_evenly((1, SHOWN)).iter().zip(&shown).enumerate() {
-        let title = format!("test #{} · {} segments", tr.test_index, tr.segments());
+        let n = tr.segments();
+        let title = format!(
+            "test #{} · {n} segment{}",
+            tr.test_index,
+            if n == 1 { "" } else { "s" }
+        );
         trajectory_panel(panel, tr, &title, Labels { x: true, y: i == 0 })?;
     }
     let dims = job.dim();
