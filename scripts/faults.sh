@@ -17,7 +17,10 @@ KILLS=${KILLS:-20}
 TERMS=${TERMS:-5}
 TRIALS=${TRIALS:-3}
 SEED=${SEED:-$(date +%s)}
-RANDOM=$SEED
+# bash reseeds RANDOM from the clock in every subshell, and each fault below
+# runs in one ($(...)): each reseeds it from SEED and a salt of its own, and
+# draws in its own shell (no $(...) around a draw), so SEED repeats a campaign.
+reseed() { RANDOM=$((SEED + $1)); }
 DOC=docs/reliability.md
 WRITE_DOC=1
 [ "${1:-}" = "--no-doc" ] && WRITE_DOC=0
@@ -73,13 +76,21 @@ fresh() {
   echo "$d/results"
 }
 
-row() { # fault | provoked by | trials | skid said | valid | identical ("-": not applicable)
+# fault | provoked by | trials | skid said | hit | valid | identical ("-": not
+# applicable). hit: in how many trials the fault really happened (the process
+# was still running, the write really failed, the file really changed); a
+# trial it missed proves nothing, so the row does not say "nothing" lost.
+row() {
   local lost="nothing"
-  for k in "$5" "$6"; do
-    [ "$k" != "$3/$3" ] && [ "$k" != "-" ] && lost="**see notes**"
-  done
-  echo "| $1 | $2 | $3 | $4 | $5 | $6 | $lost |" >>"$ROWS"
-  log "row: $1: valid $5, identical $6"
+  if [ "$5" = "-" ]; then
+    lost="not run"
+  else
+    for k in "$5" "$6" "$7"; do
+      [ "$k" != "$3/$3" ] && [ "$k" != "-" ] && lost="**see notes**"
+    done
+  fi
+  echo "| $1 | $2 | $3 | $4 | $5 | $6 | $7 | $lost |" >>"$ROWS"
+  log "row: $1: hit $5, valid $6, identical $7"
 }
 
 # ---------------------------------------------------------------- reference
@@ -90,8 +101,9 @@ WALL=$(echo "$(date +%s.%N) - $t0" | bc)
 REF_DIGEST=$(digest "$REF")
 log "reference: $REF_DIGEST in ${WALL}s"
 
-# A random moment in (5 %, 95 %) of the reference wall time, in seconds.
-moment() { echo "scale=3; $WALL * (5 + $((RANDOM % 900)) / 10) / 100" | bc; }
+# A random moment in (5 %, 95 %) of the reference wall time, in seconds, in
+# MOMENT (not printed: a draw in a subshell would not come from SEED).
+moment() { MOMENT=$(echo "scale=3; $WALL * (5 + $1 / 10) / 100" | bc); }
 
 # Finishes the run in $1 (resume), then 1 if its digest is the reference's.
 recovered() {
@@ -102,34 +114,38 @@ recovered() {
 # $1 signal, $2 trials, $3 how many signals per trial, $4 expected exit code
 signals() {
   local sig=$1 n=$2 times=$3 want=$4 ok_valid=0 ok_same=0 codes=() alive=0 clean=0
+  reseed "$(kill -l "$sig")"
   for _ in $(seq "$n"); do
     local r
     r=$(fresh)
     run "$r" >"$r.log" 2>&1 &
     local pid=$!
-    sleep "$(moment)"
+    moment $((RANDOM % 900))
+    sleep "$MOMENT"
     kill -0 "$pid" 2>/dev/null && alive=$((alive + 1))
     for _ in $(seq "$times"); do kill -s "$sig" "$pid" 2>/dev/null; done
     wait "$pid"
-    codes+=($?)
-    grep -q 'interrupted: resume with `skid run' "$r.log" && clean=$((clean + 1))
+    local code=$?
+    codes+=("$code")
+    [ "$code" = "$want" ] && grep -q 'interrupted: resume with `skid run' "$r.log" && clean=$((clean + 1))
     valid "$r" && ok_valid=$((ok_valid + 1))
     recovered "$r" && ok_same=$((ok_same + 1))
   done
   local said
-  said="exit codes:$(printf '%s\n' "${codes[@]}" | sort | uniq -c | awk '{printf " %s ×%s", $2, $1}'); $alive of $n hit a running process"
+  said="exit codes:$(printf '%s\n' "${codes[@]}" | sort | uniq -c | awk '{printf " %s ×%s", $2, $1}')"
   [ "$want" != "-" ] && said="$said; $clean stopped cleanly (checkpoint, \`interrupted: resume with …\`, exit $want)"
-  echo "$said|$ok_valid/$n|$ok_same/$n"
+  # hit: the process was still running when the signal was sent.
+  echo "$said|$alive/$n|$ok_valid/$n|$ok_same/$n"
 }
 
-IFS='|' read -r said v s <<<"$(signals KILL "$KILLS" 1 -)"
-row "SIGKILL during a run" "\`kill -9\` at a random moment in 5–95 % of the run (seed $SEED), then the same \`skid run\`" "$KILLS" "$said" "$v" "$s"
-IFS='|' read -r said v s <<<"$(signals TERM "$TERMS" 1 143)"
-row "SIGTERM during a run" "\`kill -TERM\` at a random moment, then the same \`skid run\`" "$TERMS" "$said" "$v" "$s"
-IFS='|' read -r said v s <<<"$(signals INT "$TRIALS" 2 130)"
-row "a second Ctrl-C" "two SIGINTs back to back at a random moment" "$TRIALS" "$said" "$v" "$s"
-IFS='|' read -r said v s <<<"$(signals USR1 "$TRIALS" 1 138)"
-row "SIGUSR1 (Slurm pre-emption warning)" "\`kill -USR1\` at a random moment" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(signals KILL "$KILLS" 1 -)"
+row "SIGKILL during a run" "\`kill -9\` at a random moment in 5–95 % of the run (seed $SEED), then the same \`skid run\`" "$KILLS" "$said" "$h" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(signals TERM "$TERMS" 1 143)"
+row "SIGTERM during a run" "\`kill -TERM\` at a random moment, then the same \`skid run\`" "$TERMS" "$said" "$h" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(signals INT "$TRIALS" 2 130)"
+row "a second Ctrl-C" "two SIGINTs back to back at a random moment" "$TRIALS" "$said" "$h" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(signals USR1 "$TRIALS" 1 138)"
+row "SIGUSR1 (Slurm pre-emption warning)" "\`kill -USR1\` at a random moment" "$TRIALS" "$said" "$h" "$v" "$s"
 
 # ---------------------------------------------------------------- full disk
 # A tmpfs of $2 at $1 (created); 0 if it could be mounted.
@@ -143,23 +159,24 @@ said_of() { # log file, pattern → a short excerpt of what skid said
 }
 
 full_disk() { # where: scratch | results
-  local where=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS
+  local where=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS hit=0
   for _ in $(seq "$n"); do
     local r d
     r=$(fresh)
     d=$(dirname "$r")
     if [ "$where" = scratch ]; then
       # Checkpoints (~760 kB each) do not fit twice in 1.2 MB.
-      small_disk "$d/scratch/results" 1200k || { echo "not run: cannot mount tmpfs|-|-"; return; }
+      small_disk "$d/scratch/results" 1200k || { echo "not run: cannot mount tmpfs|-|-|-"; return; }
       run "$r" >"$r.log" 2>&1
     else
       # Seed 0's results (~180 kB) fit, a second job's do not.
-      small_disk "$r" 250k || { echo "not run: cannot mount tmpfs|-|-"; return; }
+      small_disk "$r" 250k || { echo "not run: cannot mount tmpfs|-|-|-"; return; }
       run "$r" --seeds 0 >/dev/null 2>&1
       run "$r" >"$r.log" 2>&1
     fi
     local code=$?
     said="exit $code: $(said_of "$r.log" 'No space left on device[^;]*'); hint: $(said_of "$r.log" 'the disk (or quota) is full')"
+    [ $code != 0 ] && grep -q 'No space left on device' "$r.log" && hit=$((hit + 1))
     valid "$r" && ok_valid=$((ok_valid + 1))
     local disk
     disk=$([ "$where" = scratch ] && echo "$d/scratch/results" || echo "$r")
@@ -167,62 +184,66 @@ full_disk() { # where: scratch | results
     recovered "$r" && ok_same=$((ok_same + 1))
     umount "$disk"
   done
-  echo "$said|$ok_valid/$n|$ok_same/$n"
+  echo "$said|$hit/$n|$ok_valid/$n|$ok_same/$n"
 }
 
-IFS='|' read -r said v s <<<"$(full_disk scratch)"
-row "full disk during a checkpoint write" "scratch folder on a 1.2 MB tmpfs; then \`mount -o remount,size=200m\` and the same \`skid run\`" "$TRIALS" "$said" "$v" "$s"
-IFS='|' read -r said v s <<<"$(full_disk results)"
-row "full disk during a result write" "results folder on a 250 kB tmpfs holding seed 0; the next job's publish copy fails; then grow it and rerun" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(full_disk scratch)"
+row "full disk during a checkpoint write" "scratch folder on a 1.2 MB tmpfs; then \`mount -o remount,size=200m\` and the same \`skid run\`" "$TRIALS" "$said" "$h" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(full_disk results)"
+row "full disk during a result write" "results folder on a 250 kB tmpfs holding seed 0; the next job's publish copy fails; then grow it and rerun" "$TRIALS" "$said" "$h" "$v" "$s"
 
 # The same with a file-size limit, which needs no root.
 ulimit_fault() { # limit-kB extra-args...
-  local kb=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS
+  local kb=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS hit=0
   shift
   for _ in $(seq "$n"); do
     local r
     r=$(fresh)
     run "$r" --seeds 0 >/dev/null 2>&1
-    (trap '' XFSZ; ulimit -f "$kb"; run "$r" "$@" >"$r.log" 2>&1)
-    said="exit $?: $(said_of "$r.log" '[a-z.]*: File too large')"
+    # SIGXFSZ keeps its default (killing) action: skid must ignore it itself.
+    (ulimit -f "$kb"; run "$r" "$@" >"$r.log" 2>&1)
+    local code=$?
+    said="exit $code: $(said_of "$r.log" '[a-z.]*: File too large')"
+    [ $code != 0 ] && grep -q 'File too large' "$r.log" && hit=$((hit + 1))
     valid "$r" && ok_valid=$((ok_valid + 1))
     recovered "$r" "$@" && ok_same=$((ok_same + 1))
   done
-  echo "$said|$ok_valid/$n|$ok_same/$n"
+  echo "$said|$hit/$n|$ok_valid/$n|$ok_same/$n"
 }
-IFS='|' read -r said v s <<<"$(ulimit_fault 200)"
-row "file-size limit during a checkpoint write" "\`ulimit -f 200\` (kB) after seed 0 finished" "$TRIALS" "$said" "$v" "$s"
-IFS='|' read -r said v s <<<"$(ulimit_fault 80 --checkpoint-every 0)"
-row "file-size limit during a result write" "\`ulimit -f 80\`, no checkpoints: \`params.safetensors\` (93 kB) fails" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(ulimit_fault 200)"
+row "file-size limit during a checkpoint write" "\`ulimit -f 200\` (kB) after seed 0 finished" "$TRIALS" "$said" "$h" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(ulimit_fault 80 --checkpoint-every 0)"
+row "file-size limit during a result write" "\`ulimit -f 80\`, no checkpoints: \`params.safetensors\` (93 kB) fails" "$TRIALS" "$said" "$h" "$v" "$s"
 
 # ---------------------------------------------------------------- read-only
 read_only() {
-  local ok_valid=0 ok_same=0 said="" n=$TRIALS
+  local ok_valid=0 ok_same=0 said="" n=$TRIALS hit=0
   for _ in $(seq "$n"); do
     local r
     r=$(fresh)
     run "$r" --seeds 0 >/dev/null 2>&1
     mount --bind "$r" "$r" 2>/dev/null && mount -o remount,bind,ro "$r" ||
-      { echo "not run: cannot bind-mount|-|-"; return; }
+      { echo "not run: cannot bind-mount|-|-|-"; return; }
     local t0 t
     t0=$(date +%s.%N)
     run "$r" >"$r.log" 2>&1
     local code=$?
     t=$(echo "$(date +%s.%N) - $t0" | bc)
     said="exit $code after ${t:0:4} s, before training: $(said_of "$r.log" 'is not writable: Read-only file system')"
+    [ $code != 0 ] && grep -q 'Read-only file system' "$r.log" && hit=$((hit + 1))
     valid "$r" && ok_valid=$((ok_valid + 1))
     umount "$r"
     recovered "$r" && ok_same=$((ok_same + 1))
   done
-  echo "$said|$ok_valid/$n|$ok_same/$n"
+  echo "$said|$hit/$n|$ok_valid/$n|$ok_same/$n"
 }
-IFS='|' read -r said v s <<<"$(read_only)"
-row "read-only results folder" "read-only bind mount of the results folder holding seed 0 (as root \`chmod\` stops nothing); then unmount and rerun" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(read_only)"
+row "read-only results folder" "read-only bind mount of the results folder holding seed 0 (as root \`chmod\` stops nothing); then unmount and rerun" "$TRIALS" "$said" "$h" "$v" "$s"
 
 # ---------------------------------------------------------------- corruption
 # Interrupts a run so that checkpoints exist, then damages them with $1.
 corrupt() { # truncate | digit | both
-  local how=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS
+  local how=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS hit=0
   for _ in $(seq "$n"); do
     local r
     r=$(fresh)
@@ -234,6 +255,8 @@ corrupt() { # truncate | digit | both
     done
     kill -TERM $pid
     wait $pid
+    local before after
+    before=$(cat "$(dirname "$r")"/scratch/results/smoke/*/ckpt/checkpoint*.json 2>/dev/null | sha256sum)
     for c in "$(dirname "$r")"/scratch/results/smoke/*/ckpt/checkpoint.json; do
       case $how in
         truncate) half "$c" ;;
@@ -241,29 +264,32 @@ corrupt() { # truncate | digit | both
         both) truncate -s 10 "$c"; truncate -s 0 "${c%.json}.prev.json" ;;
       esac
     done
+    after=$(cat "$(dirname "$r")"/scratch/results/smoke/*/ckpt/checkpoint*.json 2>/dev/null | sha256sum)
+    # hit: a checkpoint existed and was really damaged (the sed matched).
+    [ "$before" != "$after" ] && hit=$((hit + 1))
     run "$r" >"$r.log" 2>&1
     local code=$?
     said="exit $code; $(said_of "$r.log" 'ignoring checkpoint [^ ]*: [^;]*' | sed 's|/tmp/[^ ]*/||'); then \"$(said_of "$r.log" 'resuming from the previous checkpoint\|no valid checkpoint in [^:]*: the job starts from scratch' | sed 's|/tmp/[^ ]*/||')\""
     valid "$r" && ok_valid=$((ok_valid + 1))
     [ $code = 0 ] && [ "$(digest "$r")" = "$REF_DIGEST" ] && ok_same=$((ok_same + 1))
   done
-  echo "$said|$ok_valid/$n|$ok_same/$n"
+  echo "$said|$hit/$n|$ok_valid/$n|$ok_same/$n"
 }
-IFS='|' read -r said v s <<<"$(corrupt truncate)"
-row "truncated checkpoint" "SIGTERM once two checkpoints exist, cut the newest of each job, resume" "$TRIALS" "$said" "$v" "$s"
-IFS='|' read -r said v s <<<"$(corrupt digit)"
-row "corrupted checkpoint (valid JSON)" "one digit of \`iteration\` changed in the newest checkpoint of each job, resume" "$TRIALS" "$said" "$v" "$s"
-IFS='|' read -r said v s <<<"$(corrupt both)"
-row "both checkpoints corrupted" "newest truncated to 10 bytes, previous to 0, resume" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(corrupt truncate)"
+row "truncated checkpoint" "SIGTERM once two checkpoints exist, cut the newest of each job, resume" "$TRIALS" "$said" "$h" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(corrupt digit)"
+row "corrupted checkpoint (valid JSON)" "one digit of \`iteration\` changed in the newest checkpoint of each job, resume" "$TRIALS" "$said" "$h" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(corrupt both)"
+row "both checkpoints corrupted" "newest truncated to 10 bytes, previous to 0, resume" "$TRIALS" "$said" "$h" "$v" "$s"
 
 truncated_csv() {
-  local ok_valid=0 ok_same=0 said="" n=$TRIALS
+  local ok_valid=0 ok_same=0 said="" n=$TRIALS hit=0
   for _ in $(seq "$n"); do
     local r victim
     r=$(fresh)
     run "$r" >/dev/null 2>&1
     victim=$(find "$r/smoke" -name curve.csv | sort | head -1)
-    half "$victim"
+    [ -s "$victim" ] && half "$victim" && hit=$((hit + 1))
     local v c
     "$SKID" verify --results "$r" >"$r.verify" 2>&1
     v=$?
@@ -275,14 +301,15 @@ truncated_csv() {
     rm -rf "$(dirname "$victim")"
     recovered "$r" && ok_same=$((ok_same + 1))
   done
-  echo "$said|$ok_valid/$n|$ok_same/$n"
+  echo "$said|$hit/$n|$ok_valid/$n|$ok_same/$n"
 }
-IFS='|' read -r said v s <<<"$(truncated_csv)"
-row "truncated CSV in results/" "cut one job's \`curve.csv\` in half; \`skid verify\`, \`skid collect\`; then delete that job folder and rerun" "$TRIALS" "$said (column 5: found by both)" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(truncated_csv)"
+row "truncated CSV in results/" "cut one job's \`curve.csv\` in half; \`skid verify\`, \`skid collect\`; then delete that job folder and rerun" "$TRIALS" "$said (column 6: found by both)" "$h" "$v" "$s"
 
 # ---------------------------------------------------------------- NaN
 nan_job() {
-  local ok_valid=0 ok_same=0 said="" n=$TRIALS
+  local ok_valid=0 ok_same=0 said="" n=$TRIALS hit=0
+  reseed 100
   for _ in $(seq "$n"); do
     local r
     r=$(fresh)
@@ -291,13 +318,14 @@ nan_job() {
     "$SKID" collect "$SPEC" --results "$r" >"$r.collect" 2>&1
     c=$?
     said="exit $code: $(said_of "$r.log" 'training iteration [0-9]*: the KL_d term became NaN') (with the job id); collect exit $c: \"$(said_of "$r.collect" '[0-9] failed')\""
+    [ $code != 0 ] && grep -q 'the KL_d term became NaN' "$r.log" && hit=$((hit + 1))
     [ -z "$(ls "$r/smoke")" ] && valid "$r" && ok_valid=$((ok_valid + 1))
     recovered "$r" && ok_same=$((ok_same + 1))
   done
-  echo "$said|$ok_valid/$n|$ok_same/$n"
+  echo "$said|$hit/$n|$ok_valid/$n|$ok_same/$n"
 }
-IFS='|' read -r said v s <<<"$(nan_job)"
-row "NaN in a job" "test-only hook \`SKID_TEST_INJECT_NAN_AT=<random 50–199>:kl_d\`; then rerun without it" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(nan_job)"
+row "NaN in a job" "test-only hook \`SKID_TEST_INJECT_NAN_AT=<random 50–199>:kl_d\`; then rerun without it" "$TRIALS" "$said" "$h" "$v" "$s"
 
 nan_data() {
   local d out
@@ -306,16 +334,17 @@ nan_data() {
   "$SKID" train --data-csv "$d/bad.csv" --out "$d/out" >"$d/log" 2>&1
   local code=$?
   out="exit $code: \"$(said_of "$d/log" 'row [0-9]*, column [0-9]* ([^)]*): [^;]*')\""
-  local ok=0
+  local ok=0 hit=0
   [ $code = 1 ] && [ ! -e "$d/out/summary.json" ] && ok=1
-  echo "$out|$ok/1|-"
+  grep -q 'NaN' "$d/log" && hit=1
+  echo "$out|$hit/1|$ok/1|-"
 }
-IFS='|' read -r said v s <<<"$(nan_data)"
-row "NaN in input data" "a recordings CSV with \`NaN\` in row 4, \`skid train --data-csv\`" 1 "$said; nothing trained" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(nan_data)"
+row "NaN in input data" "a recordings CSV with \`NaN\` in row 4, \`skid train --data-csv\`" 1 "$said; nothing trained" "$h" "$v" "$s"
 
 # ---------------------------------------------------------------- concurrency
 concurrent() { # how many runs at once
-  local k=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS ran_all=""
+  local k=$1 ok_valid=0 ok_same=0 said="" n=$TRIALS ran_all="" hit=0 failed_all=0
   for _ in $(seq "$n"); do
     local r pids=() ran=0
     r=$(fresh)
@@ -323,31 +352,39 @@ concurrent() { # how many runs at once
       "$SKID" run "$SPEC" --jobs 1 --checkpoint-every 20 --results "$r" >"$r.$i.log" 2>&1 &
       pids+=($!)
     done
+    # hit: all k were running at once half a second in (a job takes seconds).
+    sleep 0.5
+    local alive=0
+    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=$((alive + 1)); done
+    [ $alive = "$k" ] && hit=$((hit + 1))
     local fails=0
     for p in "${pids[@]}"; do wait "$p" || fails=$((fails + 1)); done
+    failed_all=$((failed_all + fails))
     for i in $(seq "$k"); do
-      ran=$((ran + $(grep -o 'smoke: [0-9]* ran' "$r.$i.log" | grep -o '[0-9]*' | head -1)))
+      local m
+      m=$(grep -o 'smoke: [0-9]* ran' "$r.$i.log" | grep -o '[0-9]*' | head -1)
+      ran=$((ran + ${m:-0}))
     done
     ran_all="$ran_all $ran"
     valid "$r" && [ $fails = 0 ] && ok_valid=$((ok_valid + 1))
     [ "$(digest "$r")" = "$REF_DIGEST" ] && [ $ran = 3 ] && ok_same=$((ok_same + 1))
   done
-  echo "jobs trained per trial (3 = each once):$ran_all; all exit 0|$ok_valid/$n|$ok_same/$n"
+  echo "jobs trained per trial (3 = each once):$ran_all; $failed_all of $((k * n)) processes exited non-zero|$hit/$n|$ok_valid/$n|$ok_same/$n"
 }
-IFS='|' read -r said v s <<<"$(concurrent 2)"
-row "two concurrent \`skid run\`s" "2 × \`skid run smoke.yaml --jobs 1\` on one folder at once" "$TRIALS" "$said" "$v" "$s"
-IFS='|' read -r said v s <<<"$(concurrent 3)"
-row "three concurrent \`skid run\`s" "3 × the same at once" "$TRIALS" "$said" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(concurrent 2)"
+row "two concurrent \`skid run\`s" "2 × \`skid run smoke.yaml --jobs 1\` on one folder at once" "$TRIALS" "$said" "$h" "$v" "$s"
+IFS='|' read -r said h v s <<<"$(concurrent 3)"
+row "three concurrent \`skid run\`s" "3 × the same at once" "$TRIALS" "$said" "$h" "$v" "$s"
 
 # ---------------------------------------------------------------- table
 {
   # SKID_BIN_COMMIT: the commit whose sources SKID_BIN was built from.
   built=${SKID_BIN_COMMIT:-$(git rev-parse --short HEAD)}
   echo "Run of \`scripts/faults.sh\` on $(date -u '+%Y-%m-%d %H:%M UTC'); skid built from the sources of commit \`$built\`; KILLS=$KILLS TERMS=$TERMS TRIALS=$TRIALS, random seed $SEED; $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) at the end."
-  echo "Undisturbed reference: \`skid run experiments/smoke.yaml --jobs 2 --checkpoint-every 20\`, ${WALL:0:4} s, result digest \`$REF_DIGEST\` (SHA-256 over every stored file but \`job.yaml\`, \`SHA256SUMS\` included)."
+  echo "Undisturbed reference: \`skid run experiments/smoke.yaml --jobs 2 --checkpoint-every 20\`, ${WALL:0:4} s, result digest \`$REF_DIGEST\` (SHA-256 over every stored file but \`job.yaml\`, hidden files and the tables \`collect\` writes, \`SHA256SUMS\` included)."
   echo
-  echo "| fault | provoked by | trials | what skid said | stored files valid after the fault | results identical to the undisturbed run after recovery | lost |"
-  echo "|---|---|---|---|---|---|---|"
+  echo "| fault | provoked by | trials | what skid said | fault really happened | stored files valid after the fault | results identical to the undisturbed run after recovery | lost |"
+  echo "|---|---|---|---|---|---|---|---|"
   cat "$ROWS"
 } >"$WORK/table.md"
 cat "$WORK/table.md"
