@@ -69,6 +69,12 @@ run() { # results-dir [extra args...]; --checkpoint-every 20 unless given
 
 half() { truncate -s $(($(stat -c %s "$1") / 2)) "$1"; } # cut a file in half
 
+# `run` in the background as skid itself, so that $! is skid's pid (a
+# backgrounded shell function is a subshell: a signal to it never reaches skid).
+run_bg() { # results-dir log
+  "$SKID" run "$SPEC" --jobs 2 --checkpoint-every 20 --results "$1" >"$2" 2>&1 &
+}
+
 # A fresh trial folder; prints its results path.
 fresh() {
   local d
@@ -94,11 +100,21 @@ row() {
 }
 
 # ---------------------------------------------------------------- reference
-REF=$(fresh)
-t0=$(date +%s.%N)
-run "$REF" >/dev/null 2>&1 || { log "the reference run failed"; exit 1; }
-WALL=$(echo "$(date +%s.%N) - $t0" | bc)
-REF_DIGEST=$(digest "$REF")
+# Twice: the first run of a process pays one-time costs (cold caches), so the
+# wall time the random moments are drawn from is the shorter one; and the two
+# digests must agree, or "identical" below would mean nothing.
+WALL=""
+for _ in 1 2; do
+  REF=$(fresh)
+  t0=$(date +%s.%N)
+  run "$REF" >/dev/null 2>&1 || { log "the reference run failed"; exit 1; }
+  t=$(echo "$(date +%s.%N) - $t0" | bc)
+  [ -z "$WALL" ] || [ "$(echo "$t < $WALL" | bc)" = 1 ] && WALL=$t
+  d=$(digest "$REF")
+  [ -z "${REF_DIGEST:-}" ] || [ "$d" = "$REF_DIGEST" ] ||
+    { log "two undisturbed runs differ ($REF_DIGEST, $d)"; exit 1; }
+  REF_DIGEST=$d
+done
 log "reference: $REF_DIGEST in ${WALL}s"
 
 # A random moment in (5 %, 95 %) of the reference wall time, in seconds, in
@@ -118,12 +134,17 @@ signals() {
   for _ in $(seq "$n"); do
     local r
     r=$(fresh)
-    run "$r" >"$r.log" 2>&1 &
+    run_bg "$r" "$r.log"
     local pid=$!
     moment $((RANDOM % 900))
     sleep "$MOMENT"
     kill -0 "$pid" 2>/dev/null && alive=$((alive + 1))
-    for _ in $(seq "$times"); do kill -s "$sig" "$pid" 2>/dev/null; done
+    # 0.1 s apart: two signals sent at once coalesce into one pending signal,
+    # and the second one's path (exit at once) would never be taken.
+    for i in $(seq "$times"); do
+      [ "$i" -gt 1 ] && sleep 0.1
+      kill -s "$sig" "$pid" 2>/dev/null
+    done
     wait "$pid"
     local code=$?
     codes+=("$code")
@@ -143,7 +164,7 @@ row "SIGKILL during a run" "\`kill -9\` at a random moment in 5–95 % of the ru
 IFS='|' read -r said h v s <<<"$(signals TERM "$TERMS" 1 143)"
 row "SIGTERM during a run" "\`kill -TERM\` at a random moment, then the same \`skid run\`" "$TERMS" "$said" "$h" "$v" "$s"
 IFS='|' read -r said h v s <<<"$(signals INT "$TRIALS" 2 130)"
-row "a second Ctrl-C" "two SIGINTs back to back at a random moment" "$TRIALS" "$said" "$h" "$v" "$s"
+row "a second Ctrl-C" "two SIGINTs 0.1 s apart at a random moment" "$TRIALS" "$said" "$h" "$v" "$s"
 IFS='|' read -r said h v s <<<"$(signals USR1 "$TRIALS" 1 138)"
 row "SIGUSR1 (Slurm pre-emption warning)" "\`kill -USR1\` at a random moment" "$TRIALS" "$said" "$h" "$v" "$s"
 
@@ -247,7 +268,7 @@ corrupt() { # truncate | digit | both
   for _ in $(seq "$n"); do
     local r
     r=$(fresh)
-    run "$r" >/dev/null 2>&1 &
+    run_bg "$r" /dev/null
     local pid=$!
     until compgen -G "$(dirname "$r")/scratch/results/smoke/*/ckpt/checkpoint.prev.json" >/dev/null; do
       kill -0 $pid 2>/dev/null || break
@@ -255,6 +276,7 @@ corrupt() { # truncate | digit | both
     done
     kill -TERM $pid
     wait $pid
+    local stopped=$?
     local before after
     before=$(cat "$(dirname "$r")"/scratch/results/smoke/*/ckpt/checkpoint*.json 2>/dev/null | sha256sum)
     for c in "$(dirname "$r")"/scratch/results/smoke/*/ckpt/checkpoint.json; do
@@ -265,8 +287,9 @@ corrupt() { # truncate | digit | both
       esac
     done
     after=$(cat "$(dirname "$r")"/scratch/results/smoke/*/ckpt/checkpoint*.json 2>/dev/null | sha256sum)
-    # hit: a checkpoint existed and was really damaged (the sed matched).
-    [ "$before" != "$after" ] && hit=$((hit + 1))
+    # hit: the run stopped on SIGTERM, and a checkpoint was really damaged
+    # (the sed matched).
+    [ $stopped = 143 ] && [ "$before" != "$after" ] && hit=$((hit + 1))
     run "$r" >"$r.log" 2>&1
     local code=$?
     said="exit $code; $(said_of "$r.log" 'ignoring checkpoint [^ ]*: [^;]*' | sed 's|/tmp/[^ ]*/||'); then \"$(said_of "$r.log" 'resuming from the previous checkpoint\|no valid checkpoint in [^:]*: the job starts from scratch' | sed 's|/tmp/[^ ]*/||')\""
