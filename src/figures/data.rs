@@ -105,8 +105,18 @@ impl SpecResults {
         } else {
             "quick profile"
         };
-        let plural = if n == 1 { "" } else { "s" };
-        format!("{scale}: {n} seed{plural} × {range} iterations")
+        // A sweep has several runs per seed: count seeds, and say the runs.
+        let mut seeds = f64s(&self.runs, "seed_index").unwrap_or_default();
+        seeds.sort_by(f64::total_cmp);
+        seeds.dedup();
+        let k = if seeds.is_empty() { n } else { seeds.len() };
+        let plural = if k == 1 { "" } else { "s" };
+        let runs = if n > k {
+            format!(" ({n} runs)")
+        } else {
+            String::new()
+        };
+        format!("{scale}: {k} seed{plural} × {range} iterations{runs}")
     }
 
     /// A run column as floats (nulls as NaN), one value per run.

@@ -108,7 +108,7 @@ fn sweep_columns(r: &SpecResults) -> Result<Vec<Column>, FigureError> {
         let job = sub.job(&sub.best_job()?)?;
         let s = s.unwrap_or(job.library.skills() as i64);
         Ok(Column {
-            title: format!("S = {s} · {} runs · run {}", sub.n_runs(), short(&job.id)),
+            title: format!("S = {s} · {} runs", sub.n_runs()),
             bands: Some((sub.band("train_ll")?, sub.band("test_ll")?)),
             job,
         })

@@ -180,9 +180,15 @@ pub fn chart<'a, DB: DrawingBackend>(
         b.caption(t, font(size::TITLE));
     }
     let mut c = b.build_cartesian_2d(axes.x.clone(), axes.y.clone())?;
-    // About one x tick per 80 px, so narrow panels do not run their labels together.
+    // About one x tick per 80 px (110 px for 4-digit labels), so narrow panels
+    // do not run their labels together.
     let x_ticks = if axes.x_ticks {
-        (c.plotting_area().dim_in_pixel().0 as usize / 80).clamp(3, 6)
+        let (per, least) = if axes.x.end.abs() >= 1000.0 {
+            (110, 2)
+        } else {
+            (80, 3)
+        };
+        (c.plotting_area().dim_in_pixel().0 as usize / per).clamp(least, 6)
     } else {
         0
     };
