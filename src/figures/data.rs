@@ -593,7 +593,11 @@ mod tests {
         let r = SpecResults::load(tmp.path(), "sweep").unwrap().unwrap();
         assert_eq!(
             (r.n_runs(), r.profile()),
-            (3, "quick profile: 3 seeds × 200 iterations".to_string())
+            // Seed indices 0, 1 and 0 again (a sweep): 2 seeds, 3 runs.
+            (
+                3,
+                "quick profile: 2 seeds × 200 iterations (3 runs)".to_string()
+            )
         );
         assert_eq!(r.best_job().unwrap(), "c");
         assert_eq!(r.sweep_values("model.skills").unwrap(), [4, 6]);
