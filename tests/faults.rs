@@ -68,6 +68,14 @@ fn assert_valid(results: &Path) {
     );
 }
 
+/// After a fault: what is stored is valid, and resuming ends with the
+/// undisturbed run's files.
+fn assert_recovers(results: &Path) {
+    assert_valid(results);
+    finish(results);
+    assert_eq!(sums(results), reference());
+}
+
 /// The SHA256SUMS of one undisturbed run, shared by the tests.
 fn reference() -> &'static str {
     static REF: OnceLock<(tempfile::TempDir, String)> = OnceLock::new();
@@ -164,9 +172,7 @@ fn a_second_ctrl_c_exits_at_once_and_leaves_every_stored_file_valid() {
     let results = dir.path().join("results");
     let out = interrupt(&results, &[libc::SIGINT, libc::SIGINT]);
     assert_eq!(out.status.code(), Some(130), "{}", text(&out.stderr));
-    assert_valid(&results);
-    finish(&results);
-    assert_eq!(sums(&results), reference());
+    assert_recovers(&results);
 }
 
 #[test]
@@ -246,9 +252,7 @@ fn a_size_limit_during_a_checkpoint_write_fails_the_jobs_and_keeps_what_was_stor
     // A checkpoint of the smoke jobs is ~760 kB, every output under 100 kB.
     let out = run_limited(&results, 200_000, &[]);
     assert_size_limit_reported(&out, "checkpoint.json");
-    assert_valid(&results);
-    finish(&results);
-    assert_eq!(sums(&results), reference());
+    assert_recovers(&results);
 }
 
 #[test]
@@ -258,9 +262,7 @@ fn a_size_limit_during_a_result_write_fails_the_jobs_and_keeps_what_was_stored()
     // No checkpoints; params.safetensors (~93 kB) is the largest output.
     let out = run_limited(&results, 80_000, &["--checkpoint-every", "0"]);
     assert_size_limit_reported(&out, "params.safetensors");
-    assert_valid(&results);
-    finish(&results);
-    assert_eq!(sums(&results), reference());
+    assert_recovers(&results);
 }
 
 /// Mounts `dir` read-only on itself; None where mounting is not allowed.
