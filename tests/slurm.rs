@@ -26,8 +26,11 @@ macro_rules! say {
 
 const SKID: &str = env!("CARGO_BIN_EXE_skid");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-/// Long enough (a few seconds per job) to be caught mid-run after its first checkpoint.
-const ITERATIONS: [&str; 2] = ["--iterations", "600"];
+/// Long enough (about 4 s per job here) that both throttled tasks are caught
+/// mid-run after their first checkpoint even when Slurm starts them a scheduling
+/// pass apart; at 600 iterations (about 1 s) task 0 could finish before task 1
+/// started.
+const ITERATIONS: [&str; 2] = ["--iterations", "3000"];
 const CHECKPOINT: [&str; 2] = ["--checkpoint-every", "50"];
 /// `skid slurm` as the test plans (and plans again): three tasks, two at a time.
 const SLURM: [&str; 5] = [
@@ -148,12 +151,71 @@ impl Cluster {
             .collect()
     }
 
-    fn wait_empty(&self, job: &str) {
-        wait_for(
-            Duration::from_secs(120),
+    fn wait_empty(&self, job: &str, logs: &Path) {
+        self.wait_for(
+            Duration::from_secs(180),
             &format!("array {job} ends"),
+            job,
+            logs,
             || self.queue(job).is_empty(),
         );
+    }
+
+    /// Polls `done` every 50 ms; past `limit` it fails with what Slurm and the
+    /// tasks said, so that a failure on a CI machine can be read off its output.
+    fn wait_for(
+        &self,
+        limit: Duration,
+        what: &str,
+        job: &str,
+        logs: &Path,
+        mut done: impl FnMut() -> bool,
+    ) {
+        let start = Instant::now();
+        while !done() {
+            if start.elapsed() > limit {
+                panic!(
+                    "timed out after {limit:?} waiting until {what}\n{}",
+                    self.report(job, logs)
+                );
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        say!("[{:.1} s until {what}]", start.elapsed().as_secs_f64());
+    }
+
+    /// The queue, Slurm's record of array `job`, every task log under `logs`
+    /// and the ends of the daemons' logs (for a cluster of tests/slurm/start.sh).
+    fn report(&self, job: &str, logs: &Path) -> String {
+        let ask = |program: &str, args: &[&str]| {
+            self.cmd(program)
+                .args(args)
+                .output()
+                .map(|o| text(&o))
+                .unwrap_or_else(|e| format!("cannot run {program}: {e}"))
+        };
+        let mut r = format!(
+            "--- squeue -j {job}\n{}--- scontrol -o show job {job}\n{}",
+            ask("squeue", &["-j", job]),
+            ask("scontrol", &["-o", "show", "job", job])
+        );
+        let mut files: Vec<PathBuf> = fs::read_dir(logs)
+            .map(|d| d.flatten().map(|e| e.path()).collect())
+            .unwrap_or_default();
+        let daemons = self.conf.parent().map(|d| d.join("log"));
+        for d in ["slurmctld.log", "slurmd.log"] {
+            files.extend(daemons.as_ref().map(|l| l.join(d)));
+        }
+        for f in files {
+            let body = fs::read_to_string(&f).unwrap_or_else(|e| format!("unreadable: {e}\n"));
+            let tail: Vec<&str> = body.lines().rev().take(40).collect();
+            r += &format!("--- {} (last {} lines)\n", f.display(), tail.len());
+            for l in tail.iter().rev() {
+                r += l;
+                r.push('\n');
+            }
+        }
+        r
     }
 
     /// `(task, state, restarts)` of every task of a finished array, from `scontrol show job`.
@@ -193,18 +255,6 @@ fn lines(o: &Output) -> Vec<String> {
         .lines()
         .map(str::to_string)
         .collect()
-}
-
-fn wait_for(limit: Duration, what: &str, mut done: impl FnMut() -> bool) {
-    let start = Instant::now();
-    while !done() {
-        assert!(
-            start.elapsed() < limit,
-            "timed out after {limit:?} waiting until {what}"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    say!("[{:.1} s until {what}]", start.elapsed().as_secs_f64());
 }
 
 /// `(file name, SHA-256)` of every file of every job but `job.yaml`, per job id.
@@ -292,9 +342,14 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
     let job = cluster.submit(&submit[0]);
 
     // Both throttled slots run, the third task waits on the array's limit.
-    wait_for(Duration::from_secs(60), "tasks 0 and 1 checkpoint", || {
-        has_checkpoint(&scratch, &ids[0]) && has_checkpoint(&scratch, &ids[1])
-    });
+    let logs = plan_dir.join("logs");
+    cluster.wait_for(
+        Duration::from_secs(60),
+        "tasks 0 and 1 checkpoint",
+        &job,
+        &logs,
+        || has_checkpoint(&scratch, &ids[0]) && has_checkpoint(&scratch, &ids[1]),
+    );
     let squeue = cluster.run("squeue", &["-j", &job]);
     say!("squeue while tasks 0 and 1 run:\n{squeue}");
     let q = cluster.queue(&job);
@@ -315,11 +370,15 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
         "scancel",
         &["--signal=USR1", "--batch", &format!("{job}_1")],
     );
-    wait_for(Duration::from_secs(60), "task 2 checkpoints", || {
-        has_checkpoint(&scratch, &ids[2])
-    });
+    cluster.wait_for(
+        Duration::from_secs(60),
+        "task 2 checkpoints",
+        &job,
+        &logs,
+        || has_checkpoint(&scratch, &ids[2]),
+    );
     cluster.run("scontrol", &["requeue", &format!("{job}_2")]);
-    cluster.wait_empty(&job);
+    cluster.wait_empty(&job, &logs);
     let states = cluster.states(&job);
     say!("array {job} after it ended (task, state, restarts): {states:?}");
     assert_eq!(
@@ -343,7 +402,7 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
     );
     assert!(text(&collected).contains(&format!("job {}  started, did not finish", ids[0])));
     let again = cluster.submit(&resubmit[0]);
-    cluster.wait_empty(&again);
+    cluster.wait_empty(&again, &logs);
     say!("resubmitted array {again}: {:?}", cluster.states(&again));
 
     // Bit-identical to the local run; every interrupted job really resumed.

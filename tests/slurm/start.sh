@@ -63,7 +63,8 @@ JobCompType=jobcomp/none
 MpiDefault=none
 ReturnToService=2
 SchedulerType=sched/backfill
-SchedulerParameters=sched_interval=1
+# bf_interval=1: a task the main pass leaves waits 1 s for backfill, not 30 s.
+SchedulerParameters=sched_interval=1,bf_interval=1
 KillWait=5
 MinJobAge=600
 NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem State=UNKNOWN
