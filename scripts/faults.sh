@@ -350,6 +350,25 @@ nan_job() {
 IFS='|' read -r said h v s <<<"$(nan_job)"
 row "NaN in a job" "test-only hook \`SKID_TEST_INJECT_NAN_AT=<random 50–199>:kl_d\`; then rerun without it" "$TRIALS" "$said" "$h" "$v" "$s"
 
+# ---------------------------------------------------------------- kill while publishing
+publish_kill() {
+  local ok_valid=0 ok_same=0 said="" n=$TRIALS hit=0
+  for _ in $(seq "$n"); do
+    local r
+    r=$(fresh)
+    SKID_TEST_ABORT_AT=before-publish run "$r" >"$r.log" 2>&1
+    local code=$?
+    # Hashes recorded, no job folder: the window a SIGKILL once hit.
+    [ $code != 0 ] && [ -s "$r/SHA256SUMS" ] && [ -z "$(ls "$r/smoke")" ] && hit=$((hit + 1))
+    "$SKID" verify --results "$r" >"$r.verify" 2>&1 && ok_valid=$((ok_valid + 1))
+    said="exit $code (abort); verify: \"$(said_of "$r.verify" 'took its [0-9]* entries out of SHA256SUMS again')\""
+    recovered "$r" && ok_same=$((ok_same + 1))
+  done
+  echo "$said|$hit/$n|$ok_valid/$n|$ok_same/$n"
+}
+IFS='|' read -r said h v s <<<"$(publish_kill)"
+row "kill between hashing and publishing" "test-only hook \`SKID_TEST_ABORT_AT=before-publish\` aborts after \`SHA256SUMS\` is updated, before the job folder's rename; \`skid verify\`, then the same \`skid run\`" "$TRIALS" "$said" "$h" "$v" "$s"
+
 nan_data() {
   local d out
   d=$(mktemp -d "$WORK/t.XXXXXX")

@@ -1,5 +1,6 @@
 //! The harness end to end through the real `skid` binary on experiments/smoke.yaml:
-//! run, collect, verify, skip, SIGKILL + resume, 1 vs 2 workers, two concurrent runs.
+//! run, collect, verify, skip, SIGKILL + resume, a kill while publishing, 1 vs 2
+//! workers, two concurrent runs.
 //! Every test works in its own temporary folder; one reference run is shared.
 
 use std::fs;
@@ -149,6 +150,43 @@ fn a_sigkilled_run_resumes_to_the_hashes_of_an_uninterrupted_run() {
         "killed at {:.0} % of the run",
         frac * 100.0
     );
+}
+
+/// The window a SIGKILL hit once in 20 trials (docs/reliability.md): hashes
+/// recorded, folder not yet renamed. The test hook aborts exactly there.
+#[test]
+fn a_run_killed_between_hashing_and_publishing_verifies_and_resumes_identically() {
+    let (_d, reference, _) = reference();
+    let dir = tempfile::tempdir().unwrap();
+    let results = dir.path().join("results");
+    let smoke = smoke();
+    let mut c = skid(&["run", smoke.to_str().unwrap(), "--jobs", "1"], &results);
+    let killed = c
+        .env("SKID_TEST_ABORT_AT", "before-publish")
+        .output()
+        .unwrap();
+    assert!(!killed.status.success(), "the hook aborts the run");
+    assert!(job_dirs(&results).is_empty(), "no job was published");
+    let listed = sums(&results).lines().count();
+    assert!(listed > 0, "the hashes were recorded before the abort");
+
+    let v = ok(skid(&["verify"], &results));
+    let note = String::from_utf8_lossy(&v.stderr);
+    assert!(
+        note.contains(&format!(
+            "took its {listed} entries out of SHA256SUMS again"
+        )),
+        "{note}"
+    );
+    assert!(String::from_utf8_lossy(&v.stdout).contains("0 files match"));
+    run(&results, &["--jobs", "1"]);
+    assert_eq!(sums(&results), sums(reference));
+    assert!(!results
+        .join("smoke")
+        .read_dir()
+        .unwrap()
+        .flatten()
+        .any(|e| e.file_name().to_string_lossy().starts_with(".publishing-")));
 }
 
 #[test]

@@ -9,12 +9,12 @@ use anyhow::{bail, Context};
 
 use super::slurm;
 use crate::harness::executor::Trainer;
-use crate::harness::interrupt;
 use crate::harness::rerun::{rerun, Tolerances, Verdict};
 use crate::harness::{
     hashes, load_plan, progress::label, run::run_plan, Layout, Plan, PlanOptions, SeedRange,
     Settings, Shard,
 };
+use crate::harness::{interrupt, journal};
 use crate::tables;
 
 #[derive(clap::Subcommand, Debug)]
@@ -328,6 +328,12 @@ fn report_unfinished(unfinished: &[(String, crate::harness::status::Unfinished)]
 }
 
 fn verify(results: &Path) -> anyhow::Result<()> {
+    // A publish a kill cut short is undone first, so verify checks a consistent folder.
+    let recovered = journal::recover(results)
+        .with_context(|| format!("recovering interrupted publishes in {}", results.display()))?;
+    for r in &recovered {
+        eprintln!("{}", journal::describe(r));
+    }
     let v = hashes::verify(results)
         .with_context(|| format!("verifying {}", results.join(hashes::SUMS_FILE).display()))?;
     for (what, files) in [

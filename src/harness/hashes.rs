@@ -40,7 +40,7 @@ pub fn hash_file(path: &Path) -> io::Result<String> {
 }
 
 /// `path` relative to `results`, with `/` separators, as SHA256SUMS names it.
-fn relative(results: &Path, path: &Path) -> String {
+pub(crate) fn relative(results: &Path, path: &Path) -> String {
     let rel = path.strip_prefix(results).unwrap_or(path);
     rel.components()
         .map(|c| c.as_os_str().to_string_lossy())

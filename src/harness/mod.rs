@@ -14,6 +14,7 @@ pub mod diagnose;
 pub mod executor;
 pub mod hashes;
 pub mod interrupt;
+pub mod journal;
 pub mod lock;
 pub mod node;
 pub mod plan;

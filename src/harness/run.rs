@@ -18,6 +18,7 @@ use super::diagnose;
 use super::executor::Executor;
 use super::hashes;
 use super::interrupt::{self, Interrupted};
+use super::journal;
 use super::lock::JobLock;
 use super::plan::{Job, Plan};
 use super::progress::{label, Display};
@@ -118,6 +119,9 @@ pub fn run_plan(
 ) -> anyhow::Result<Report> {
     ensure_writable(&layout.spec_dir(&plan.spec))?;
     ensure_writable(&layout.scratch.join(&plan.spec))?;
+    for r in journal::recover(&layout.results).context("recovering interrupted publishes")? {
+        eprintln!("{}", journal::describe(&r));
+    }
     let todo: Vec<&Job> = plan
         .jobs
         .iter()
@@ -325,8 +329,8 @@ fn execute(
         "{} already exists: a run with another scratch folder finished this job",
         done.display()
     );
-    // Hashes first: a crash before the rename leaves listed-but-missing files
-    // (rerun fixes them), never a finished job that SHA256SUMS does not cover.
+    // Hashes first, so a finished job is never uncovered; the journal marker
+    // lets `journal::recover` undo them if a kill stops us before the rename.
     let files: Vec<(PathBuf, PathBuf)> = hashes::covered_files(&out)?
         .into_iter()
         .map(|f| {
@@ -336,16 +340,30 @@ fn execute(
             )
         })
         .collect();
+    let stored: Vec<PathBuf> = files.iter().map(|(s, _)| s.clone()).collect();
+    let marker = journal::begin(
+        &layout.results,
+        &job.spec,
+        &job.id,
+        &layout.lock_file(job),
+        &layout.sums_lock(),
+        &stored,
+    )
+    .context("writing the publish journal marker")?;
     hashes::record_as(&layout.results, &layout.sums_lock(), &files)
         .context("updating SHA256SUMS")?;
+    journal::test_abort_point("before-publish");
     if let Err(e) = publish_dir(&out, &done) {
         let e = anyhow::Error::new(e).context(format!(
             "moving {} to {}",
             out.display(),
             done.display()
         ));
-        return Err(unlist_unpublished(layout, &done, &files, e));
+        return Err(unlist_unpublished(layout, &done, &stored, marker, e));
     }
+    marker
+        .end()
+        .context("removing the publish journal marker")?;
     lock.remove()
         .with_context(|| format!("removing the lock of {}", job.id))?;
     fs::remove_dir_all(&work)
@@ -358,15 +376,18 @@ fn execute(
 fn unlist_unpublished(
     layout: &Layout,
     done: &Path,
-    files: &[(PathBuf, PathBuf)],
+    stored: &[PathBuf],
+    marker: journal::Marker,
     e: anyhow::Error,
 ) -> anyhow::Error {
     if done.exists() {
-        return e; // it was published; only a later step failed
+        return e; // it was published; only a later step failed (recover drops the marker)
     }
-    let stored: Vec<PathBuf> = files.iter().map(|(s, _)| s.clone()).collect();
-    match hashes::forget(&layout.results, &layout.sums_lock(), &stored) {
-        Ok(()) => e,
+    match hashes::forget(&layout.results, &layout.sums_lock(), stored) {
+        Ok(()) => {
+            let _ = marker.end(); // if it stays, recover finds nothing left to undo
+            e
+        }
         Err(undo) => e.context(format!(
             "SHA256SUMS still lists this job's files ({undo}); the next `skid run` redoes the job and fixes it"
         )),
