@@ -324,3 +324,105 @@ fn a_read_only_results_folder_is_named_before_training_and_stays_valid() {
     );
     assert_valid(&results);
 }
+
+/// A continuous-learning smoke spec: one job, two phases, the second from
+/// iteration 150 of 300.
+const PHASED: &str = r"description: two-phase smoke run
+dataset: synthetic-1d
+seeds: 1
+eval_every: 50
+data: {source: {train_per_count: 100, test_per_count: 20}}
+train:
+  iterations: 300
+  batch: 16
+  k_samples: 4
+  c_d: {iterations: 300}
+  c_s: {iterations: 300}
+  temperature: {iterations: 150}
+  phases:
+    - {start: 0, skills: [0, 2]}
+    - {start: 150, skills: [0, 1, 2, 3, 4, 5]}
+";
+
+/// Every file of the finished job folders under `results/phased` (subfolders
+/// too) but `job.yaml`, with its bytes.
+fn phased_files(results: &Path) -> Vec<(String, Vec<u8>)> {
+    fn walk(dir: &Path, base: &Path, out: &mut Vec<(String, Vec<u8>)>) {
+        for e in fs::read_dir(dir).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, base, out);
+            } else if e.file_name() != "job.yaml" {
+                let name = p.strip_prefix(base).unwrap().display().to_string();
+                out.push((name, fs::read(&p).unwrap()));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(&results.join("phased"), results, &mut out);
+    out.sort();
+    out
+}
+
+/// The job is stopped (SIGTERM) once its first phase's snapshot is written;
+/// the resumed job must store that snapshot like an unstopped run does.
+#[test]
+fn a_continuous_job_stopped_after_a_phase_change_keeps_the_finished_phase() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("phased.yaml");
+    fs::write(&spec, PHASED).unwrap();
+    let cmd = |results: &Path| {
+        let mut c = Command::new(SKID);
+        c.arg("run")
+            .arg(&spec)
+            .args(["--checkpoint-every", "10", "--results"])
+            .arg(results)
+            .env_remove("SKID_TEST_INJECT_NAN_AT");
+        c
+    };
+    let (whole, stopped) = (dir.path().join("a/results"), dir.path().join("b/results"));
+    let out = cmd(&whole).output().unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let reference = phased_files(&whole);
+    assert!(
+        reference
+            .iter()
+            .any(|(n, _)| n.contains("/phase-1/library.csv")),
+        "the uninterrupted run stores phase 1: {:?}",
+        reference.iter().map(|(n, _)| n).collect::<Vec<_>>()
+    );
+
+    let mut child = cmd(&stopped).stderr(Stdio::piped()).spawn().unwrap();
+    let scratch = stopped.parent().unwrap().join("scratch/results/phased");
+    let start = Instant::now();
+    let snapshot = loop {
+        let found = fs::read_dir(&scratch)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .map(|j| j.path().join("out/phase-1/conditioning.csv"))
+            .find(|p| p.exists());
+        if let Some(p) = found {
+            break p;
+        }
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before phase 1 was stored"
+        );
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "no phase-1 snapshot after 60 s"
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    };
+    signal(&child, libc::SIGTERM);
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(143), "{}", text(&out.stderr));
+    assert!(snapshot.exists(), "stopped after the snapshot");
+    assert_valid(&stopped);
+    assert!(cmd(&stopped).output().unwrap().status.success());
+    let resumed = phased_files(&stopped);
+    let names = |v: &[(String, Vec<u8>)]| v.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&resumed), names(&reference));
+    assert!(resumed == reference, "same files, different bytes");
+}

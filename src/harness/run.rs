@@ -309,14 +309,10 @@ fn execute(
 ) -> anyhow::Result<()> {
     let work = layout.work_dir(job);
     let (out, ckpt) = (work.join("out"), work.join("ckpt"));
-    // Outputs are written only at the end, so a leftover `out` is from a killed run: start it afresh.
-    if out.exists() {
-        fs::remove_dir_all(&out).with_context(|| format!("clearing {}", out.display()))?;
-    }
-    fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     fs::create_dir_all(&ckpt).with_context(|| format!("creating {}", ckpt.display()))?;
-    JobStatus::new(State::Running, "").write(&work)?;
     let resumed = fs::read_dir(&ckpt)?.next().is_some();
+    clear_outputs(&out, resumed)?;
+    JobStatus::new(State::Running, "").write(&work)?;
     let start = Instant::now();
     let bar = display.start(job);
     let result = exec.execute(&job.config, &out, &ckpt, &|p| bar.report(p));
@@ -368,6 +364,31 @@ fn execute(
         .with_context(|| format!("removing the lock of {}", job.id))?;
     fs::remove_dir_all(&work)
         .with_context(|| format!("removing the checkpoints in {}", work.display()))
+}
+
+/// Empties a killed run's leftover `out` folder. Outputs are written at the end,
+/// except a continuous-learning run's `phase-<k>/` snapshots, written at each
+/// phase change and never rewritten once a later checkpoint exists: a resumed
+/// job keeps them (it cannot redo them), a job starting afresh rewrites them.
+fn clear_outputs(out: &Path, resumed: bool) -> anyhow::Result<()> {
+    fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    for entry in fs::read_dir(out).with_context(|| format!("reading {}", out.display()))? {
+        let path = entry?.path();
+        let phase = path.is_dir()
+            && path
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("phase-"));
+        if phase && resumed {
+            continue;
+        }
+        let removed = if path.is_dir() {
+            fs::remove_dir_all(&path)
+        } else {
+            fs::remove_file(&path)
+        };
+        removed.with_context(|| format!("clearing {}", path.display()))?;
+    }
+    Ok(())
 }
 
 /// After a failed publish (a full disk): takes the job's entries out of
