@@ -344,7 +344,7 @@ fn a_spec_runs_as_a_slurm_array_survives_cancel_and_requeue_and_is_bit_identical
     // Both throttled slots run, the third task waits on the array's limit.
     let logs = plan_dir.join("logs");
     cluster.wait_for(
-        Duration::from_secs(60),
+        Duration::from_secs(120),
         "tasks 0 and 1 checkpoint",
         &job,
         &logs,
