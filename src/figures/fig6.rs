@@ -14,6 +14,10 @@ use super::{caption, Figure, FigureError, Render, Row, Sources};
 /// The box plot's colour; the mean line is black, as in the paper.
 const BOX: RGBColor = RGBColor(90, 90, 90);
 
+/// Fewest runs that get a density: a kernel estimate of one or two values
+/// draws a bump that is only the kernel (docs/figures.md, fig6).
+const MIN_VIOLIN_RUNS: usize = 3;
+
 /// The per-run numbers of one data set.
 struct Stats {
     max_train: Vec<f64>,
@@ -194,7 +198,9 @@ impl Fig6 {
                 .and_then(|s| BoxStats::of(&s.missed).map(|b| (s, b)))
             {
                 Some((s, b)) => {
-                    style::violin(&mut c, x, 0.36, &s.missed, y.clone(), 0.35, TEST)?;
+                    if s.missed.len() >= MIN_VIOLIN_RUNS {
+                        style::violin(&mut c, x, 0.36, &s.missed, y.clone(), 0.35, TEST)?;
+                    }
                     style::box_plot(&mut c, x, 0.12, &b, BOX)?;
                 }
                 None => not_run(&mut c, x, (y.start + y.end) / 2.0)?,
