@@ -67,6 +67,42 @@ pub struct ModelConfig {
     pub vae_hidden: Vec<usize>,
     /// t_eps: iterations stop once the explained fraction c reaches this threshold.
     pub t_eps: f64,
+    /// Where the conditioning layer acts. Left out of the serialised config
+    /// while it is the paper's reading, so job ids stay as they were.
+    #[serde(skip_serializing_if = "Conditioning::is_paper")]
+    pub conditioning: Conditioning,
+}
+
+/// Where the conditioning layer W (S × S, no bias) acts on z_s^{n-1}.
+/// docs/model.md, "Conditional prior", has the reasons and the runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Conditioning {
+    /// Sec. II-B as written: `z_s^{n-1} W` is added to the encoder's logits.
+    #[default]
+    Encoder,
+    /// As `encoder`, and W is also fitted as the conditional prior of `prior`.
+    EncoderAndPrior,
+    /// W is only the conditional prior p(z_s^n | z_s^{n-1}) = softmax(z_s^{n-1} W)
+    /// of Eq. (1), fitted by maximum likelihood to the posterior's skill
+    /// transitions; the encoder reads the segment alone. Not the paper's text.
+    Prior,
+}
+
+impl Conditioning {
+    pub fn is_paper(&self) -> bool {
+        *self == Self::Encoder
+    }
+
+    /// Whether `z_s^{n-1} W` is added to the encoder's logits.
+    pub fn in_encoder(self) -> bool {
+        self != Self::Prior
+    }
+
+    /// Whether W is fitted as the conditional prior.
+    pub fn as_prior(self) -> bool {
+        self != Self::Encoder
+    }
 }
 
 impl Default for ModelConfig {
@@ -79,6 +115,7 @@ impl Default for ModelConfig {
             sub_steps: 50,
             vae_hidden: vec![30, 15],
             t_eps: 0.85,
+            conditioning: Conditioning::Encoder,
         }
     }
 }
@@ -277,6 +314,8 @@ impl RunConfig {
             serde_json::to_value(self.train.restarts).expect("Restarts serialise to JSON");
         v["train"]["phases"] =
             serde_json::to_value(&self.train.phases).expect("phases serialise to JSON");
+        v["model"]["conditioning"] =
+            serde_json::to_value(self.model.conditioning).expect("Conditioning serialises to JSON");
         v
     }
 
@@ -514,8 +553,10 @@ mod tests {
         let plain = serde_json::to_value(&c).unwrap();
         assert!(plain["train"].get("ema").is_none());
         assert!(plain["train"].get("restarts").is_none());
+        assert!(plain["model"].get("conditioning").is_none());
         let full = c.to_full_json();
         assert_eq!(full["train"]["restarts"]["candidates"], 1);
+        assert_eq!(full["model"]["conditioning"], "encoder");
         let back: RunConfig = serde_json::from_value(full).unwrap();
         assert_eq!(back, c);
         let mut on = c.clone();
@@ -523,6 +564,11 @@ mod tests {
         assert_eq!(
             serde_json::to_value(&on).unwrap()["train"]["restarts"]["candidates"],
             4
+        );
+        on.model.conditioning = Conditioning::Prior;
+        assert_eq!(
+            serde_json::to_value(&on).unwrap()["model"]["conditioning"],
+            "prior"
         );
     }
 }

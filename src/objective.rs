@@ -63,6 +63,21 @@ where
     (q_bar * log_term).sum()
 }
 
+/// Per-row log-likelihood of the skill posterior `q` (M, S) under the
+/// conditional prior `softmax(logits)` (M, S): `Σ_j q_j ln softmax(logits)_j`,
+/// shape (M,). The cross-entropy part of `−KL(q || p)`, and the only part that
+/// reaches the prior's parameters; `q` is data here, so the term fits the
+/// prior to the posterior (docs/model.md, "Conditional prior").
+pub fn transition_log_lik<E: Dtype, T: Tape<E, Cpu>>(
+    logits: T2<E, T>,
+    q: &T2<E, NoneTape>,
+) -> T1<E, T>
+where
+    Cpu: Device<E>,
+{
+    (logits.log_softmax::<Axis<1>>() * q.clone()).sum::<(usize,), Axis<1>>()
+}
+
 /// IWAE bound: mean over trajectories of `log (1/K) Σ_k exp(log_w_k)`.
 /// `log_w` (B·K,) is ordered trajectory-major (row = b K + k).
 pub fn iwae<E: Dtype, T: Tape<E, Cpu>>(log_w: T1<E, T>, batch: usize, k: usize) -> T0<E, T>
@@ -160,6 +175,38 @@ mod tests {
             kl_normal(mu, ls, 0.5, 1.3).as_vec()[0].abs() < 1e-12,
             "KL of a distribution to itself is 0"
         );
+    }
+
+    #[test]
+    fn transition_log_lik_gradient_and_value() {
+        let (m, s) = (3, 4);
+        let q_raw = random(m * s, 11);
+        // Rows of q on the simplex, as a posterior is.
+        let q: Vec<F> = q_raw
+            .chunks(s)
+            .flat_map(|r| {
+                let e: Vec<F> = r.iter().map(|v| v.exp()).collect();
+                let z: F = e.iter().sum();
+                e.into_iter().map(move |v| v / z)
+            })
+            .collect();
+        let dev = Cpu::default();
+        let q_t = dev.tensor_from_vec(q.clone(), (m, s));
+        check(
+            &|x| transition_log_lik(x, &q_t).sum(),
+            &random(m * s, 12),
+            (m, s),
+        );
+        // Equal logits: ln(1/S) per row; a prior that puts all mass where q
+        // does: close to 0.
+        let flat = dev.zeros_like(&(m, s)).leaky_traced();
+        let v = transition_log_lik(flat, &q_t).as_vec();
+        assert!(v.iter().all(|x| (x + (s as F).ln()).abs() < 1e-12), "{v:?}");
+        let onehot = dev.tensor_from_vec(vec![1.0 as F, 0.0, 0.0, 0.0], (1, 4));
+        let sharp = dev
+            .tensor_from_vec(vec![30.0 as F, 0.0, 0.0, 0.0], (1, 4))
+            .leaky_traced();
+        assert!(transition_log_lik(sharp, &onehot).as_vec()[0].abs() < 1e-9);
     }
 
     #[test]

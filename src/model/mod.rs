@@ -28,7 +28,7 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::config::ModelConfig;
-use crate::objective::kl_normal;
+use crate::objective::{kl_normal, transition_log_lik};
 use fused::{mlp, rnn_step, vae_log_lik, Dense, RnnWeights};
 use layers::{affine, values, C2, T2};
 pub use params::{AdamW, ParamStore};
@@ -99,6 +99,11 @@ pub struct Pass {
     pub q_sum: T1,
     /// Number of active (row, iteration) pairs.
     pub active_count: f64,
+    /// With `model.conditioning` `prior` or `encoder-and-prior` only: Σ over
+    /// active iterations n ≥ 2 of [`transition_log_lik`] of q(z_s^n) under
+    /// softmax(z_s^{n-1} W), (M,). Only W has a gradient (docs/model.md,
+    /// "Conditional prior").
+    pub transition_ll: Option<T1>,
     /// Per iteration n and row r: window bounds (a, b) as fractions, whether active, the skill used.
     pub segments: Vec<Vec<Segment>>,
     /// Zero-valued scalar that carries the tapes of branches that reach no term.
@@ -269,6 +274,10 @@ impl Skid {
         let mut kl_d = taped1(dev.zeros_like(&(m,)));
         let mut q_sum = taped1(dev.zeros_like(&(s,)));
         let mut active_count = 0.0;
+        let mut transition_ll: Option<T1> = None;
+        // z_s^{n-1} the encoder does not read (`prior`): their tapes join the anchor.
+        let mut unread = Vec::new();
+        let mode = self.cfg.conditioning;
         let mut segments = Vec::with_capacity(self.cfg.n_max);
 
         for n in 0..self.cfg.n_max {
@@ -327,13 +336,29 @@ impl Skid {
             let tau_bar_t = dev.tensor_from_vec(tau_bar, (m, dims.sub * dims.dim));
 
             // 4. skill library: encoder, conditioning, Gumbel-softmax, decoder.
-            let logits = mlp(
-                taped(tau_bar_t.clone()),
-                carry.zs.take(),
-                &self.encoder(w),
-                false,
-            );
+            let prev_zs = match &carry.zs {
+                Some(zs) if mode.as_prior() => Some(values(zs)),
+                _ => None,
+            };
+            let read = match carry.zs.take() {
+                Some(zs) if !mode.in_encoder() => {
+                    unread.push(zs);
+                    None
+                }
+                zs => zs,
+            };
+            let logits = mlp(taped(tau_bar_t.clone()), read, &self.encoder(w), false);
             let q = logits.retaped::<layers::Tape>().softmax::<Axis<1>>();
+            if let Some(prev) = prev_zs {
+                let q_data = dev.tensor_from_vec(values(&q), (m, s));
+                let prior_logits =
+                    taped(dev.tensor_from_vec(prev, (m, s))).matmul(w[l.cond].clone());
+                let ll = transition_log_lik(prior_logits, &q_data) * mask_t.clone();
+                transition_ll = Some(match transition_ll {
+                    Some(sum) => sum + ll,
+                    None => ll,
+                });
+            }
             let mask_s = mask_t
                 .clone()
                 .broadcast_like::<(usize, usize), Axis<1>>(&(m, s));
@@ -386,7 +411,7 @@ impl Skid {
         // Tapes that reach no term (the last carry, the shared RNN input) join with weight 0.
         let mut anchor =
             xp.sum() * 0.0 + carry.h.sum() * 0.0 + carry.zd.sum() * 0.0 + carry.c.sum() * 0.0;
-        if let Some(zs) = carry.zs {
+        for zs in carry.zs.into_iter().chain(unread) {
             anchor = anchor + zs.sum() * 0.0;
         }
         let (rec_canvas, canvas) = st::canvas_log_lik(placed, x, &rows, priors.p_sigma, dims);
@@ -399,6 +424,7 @@ impl Skid {
             kl_d,
             q_sum,
             active_count,
+            transition_ll,
             segments,
             anchor,
         }
@@ -546,3 +572,6 @@ fn argmax_rows(v: &[f32], s: usize) -> Vec<usize> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests;

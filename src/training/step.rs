@@ -52,10 +52,14 @@ pub fn train_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu
     check(Term::Reconstruction, rec_v, n)?;
     check(Term::KlD, kl_d_v, n)?;
     check(Term::KlS, kl_s_v, n)?;
-    let loss = rec.negate()
+    let mut loss = rec.negate()
         + capacity(kl_d, c_d, t.gamma_d)
         + capacity(kl_s, c_s, t.gamma_s)
         + pass.anchor;
+    if let Some(ll) = pass.transition_ll {
+        // Maximum likelihood of the learned conditional prior (docs/model.md).
+        loss = loss - ll.mean();
+    }
     check(Term::Loss, loss.as_vec()[0] as f64, n)?;
     let mut grads = loss.backward();
     let mut g: Vec<Vec<f32>> = w

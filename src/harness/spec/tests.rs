@@ -14,12 +14,12 @@ fn err(text: &[u8]) -> String {
 /// (what is wrong, spec text, expected "file:line:col: `key`", a phrase of the fix).
 pub(crate) const MALFORMED: &[(&str, &str, &str, &str)] = &[
     ("unknown top-level key", "dataset: synthetic-1d\nseeds: 3\nsedes: 3\n", "bad.yaml:3:1: `sedes`", "a spec has only `description`, `dataset`"),
-    ("unknown key at depth 2", "dataset: synthetic-1d\nseeds: 3\nmodel:\n  skils: 4\n", "bad.yaml:4:3: `model.skils`", "`model` has `hidden`, `linear`, `n_max`, `skills`"),
+    ("unknown key at depth 2", "dataset: synthetic-1d\nseeds: 3\nmodel:\n  skils: 4\n", "bad.yaml:4:3: `model.skils`", "`model` has `conditioning`, `hidden`, `linear`, `n_max`, `skills`"),
     ("unknown key at depth 3", "dataset: synthetic-1d\nseeds: 3\ntrain:\n  c_d: {start: 0, stop: 2}\n", "bad.yaml:4:19: `train.c_d.stop`", "`train.c_d` has `end`, `iterations`, `start`"),
     ("unknown key at depth 3 (data)", "dataset: synthetic-1d\nseeds: 3\ndata:\n  source:\n    goal_nose: 0.1\n", "bad.yaml:5:5: `data.source.goal_nose`", "has `augmentation_std`"),
     ("string for an integer", "dataset: synthetic-1d\nseeds: 3\nmodel: {skills: six}\n", "bad.yaml:3:17: `model.skills`", "expected a non-negative integer, found a string"),
     ("string for a float", "dataset: synthetic-1d\nseeds: 3\ntrain: {lr: fast}\n", "bad.yaml:3:13: `train.lr`", "expected a number, found a string"),
-    ("list for a section", "dataset: synthetic-1d\nseeds: 3\nmodel: [1, 2]\n", "bad.yaml:3:8: `model`", "expected a mapping with keys `hidden`"),
+    ("list for a section", "dataset: synthetic-1d\nseeds: 3\nmodel: [1, 2]\n", "bad.yaml:3:8: `model`", "expected a mapping with keys `conditioning`, `hidden`"),
     ("float for an integer", "dataset: synthetic-1d\nseeds: 3\ntrain: {batch: 1.5}\n", "bad.yaml:3:16: `train.batch`", "expected a non-negative integer, found a float"),
     ("negative batch", "dataset: synthetic-1d\nseeds: 3\ntrain: {batch: -4}\n", "bad.yaml:3:16: `train.batch`", "-4 is not allowed: expected a non-negative integer"),
     ("negative seed count", "dataset: synthetic-1d\nseeds: -3\n", "bad.yaml:2:8: `seeds`", "-3 is not allowed: the number of seeds must be a positive integer"),
@@ -56,6 +56,7 @@ pub(crate) const MALFORMED: &[(&str, &str, &str, &str)] = &[
     ("top level is a list", "- dataset: synthetic-1d\n", "bad.yaml:1:1: `(spec)`", "expected a mapping with the keys `description`"),
     ("empty file", "", "bad.yaml:1:1: `(spec)`", "found null"),
     ("non-finite float", "dataset: synthetic-1d\nseeds: 3\ntrain: {lr: .inf}\n", "bad.yaml:3:13: `(yaml)`", "non-finite float `.inf` rejected"),
+    ("unknown conditioning", "dataset: synthetic-1d\nseeds: 3\nmodel:\n  conditioning: priors\n", "bad.yaml:4:17: `model.conditioning`", "unknown variant `priors`, expected one of `encoder`, `encoder-and-prior`, `prior`"),
 ];
 
 #[test]

@@ -1,0 +1,123 @@
+//! Where the conditioning layer acts (`model.conditioning`, docs/model.md,
+//! "Conditional prior"): which terms of a forward pass reach W.
+
+use dfdx::prelude::*;
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+
+use super::*;
+use crate::config::Conditioning;
+
+const STEPS: usize = 40;
+const BATCH: usize = 3;
+
+fn model(mode: Conditioning) -> Skid {
+    let cfg = ModelConfig {
+        hidden: 8,
+        linear: 4,
+        skills: 4,
+        sub_steps: 10,
+        vae_hidden: vec![6, 5],
+        conditioning: mode,
+        ..ModelConfig::default()
+    };
+    Skid::new(&cfg, STEPS, 1, &mut Pcg64::seed_from_u64(3))
+}
+
+/// Runs one training pass and returns it with the tensors of the parameters.
+fn pass(skid: &Skid, dev: &Cpu) -> (Pass, Vec<C2>) {
+    let mut rng = Pcg64::seed_from_u64(5);
+    let x: Vec<f32> = (0..BATCH * STEPS)
+        .map(|_| rng.gen_range(-1.0..1.0))
+        .collect();
+    let p: Vec<f32> = (0..BATCH * STEPS)
+        .map(|_| rng.gen_range(-1.0..1.0))
+        .collect();
+    let w = skid.tensors(dev);
+    let sampling = Sampling::Train {
+        k: 2,
+        temperature: 1.0,
+        rng: &mut rng,
+    };
+    let priors = Priors {
+        p_sigma: 0.1,
+        mu_d: 0.0,
+        sigma_d: 1.0,
+        vae_sigma: 0.02,
+    };
+    let pass = skid.forward(&w, &x, &p, BATCH, sampling, priors);
+    // At least one row must reach iteration 2, or no term can involve z_s^{n-1}.
+    assert!(
+        pass.active_count > (BATCH * 2) as f64,
+        "{}",
+        pass.active_count
+    );
+    (pass, w)
+}
+
+/// Largest |dL/dW| of the conditioning layer for the loss `term(pass)`.
+fn cond_gradient(
+    mode: Conditioning,
+    term: impl Fn(Pass) -> Tensor<(), f32, Cpu, layers::Tape>,
+) -> f32 {
+    let dev = Cpu::default();
+    let skid = model(mode);
+    let (pass, w) = pass(&skid, &dev);
+    let mut grads = term(pass).backward();
+    let g = grads
+        .get_or_alloc_mut(&w[skid.layout.cond])
+        .unwrap()
+        .to_vec();
+    g.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
+/// The terms the paper's objective has: reconstruction and the skill KL's input.
+fn elbo_terms(p: Pass) -> Tensor<(), f32, Cpu, layers::Tape> {
+    p.rec_vae.sum() + p.q_sum.sum() + p.anchor
+}
+
+#[test]
+fn the_paper_reading_has_no_prior_term_and_w_reaches_the_elbo() {
+    let dev = Cpu::default();
+    let (pass, _) = pass(&model(Conditioning::Encoder), &dev);
+    assert!(pass.transition_ll.is_none());
+    assert!(cond_gradient(Conditioning::Encoder, elbo_terms) > 0.0);
+}
+
+#[test]
+fn as_a_prior_only_w_is_fitted_by_the_transition_term_alone() {
+    // The encoder does not read z_s^{n-1}: no ELBO term reaches W.
+    assert_eq!(cond_gradient(Conditioning::Prior, elbo_terms), 0.0);
+    let fit = |p: Pass| p.transition_ll.expect("prior mode has the term").sum() + p.anchor;
+    assert!(cond_gradient(Conditioning::Prior, fit) > 0.0);
+}
+
+#[test]
+fn the_transition_term_reaches_no_parameter_but_w() {
+    let dev = Cpu::default();
+    let skid = model(Conditioning::EncoderAndPrior);
+    let (pass, w) = pass(&skid, &dev);
+    let ll = pass.transition_ll.expect("encoder-and-prior has the term");
+    let mut grads = (ll.sum() + pass.anchor).backward();
+    for (i, p) in w.iter().enumerate() {
+        let g = grads.get_or_alloc_mut(p).unwrap().to_vec();
+        let largest = g.iter().fold(0f32, |m, v| m.max(v.abs()));
+        let name = &skid.store.params[i].name;
+        if i == skid.layout.cond {
+            assert!(largest > 0.0, "{name}");
+        } else {
+            assert_eq!(largest, 0.0, "{name} has a gradient from the prior term");
+        }
+    }
+}
+
+#[test]
+fn the_prior_term_is_the_log_softmax_of_the_previous_skill_times_w() {
+    // Iteration 2 of row r: Σ_j q_j ln softmax(z_s^1 W)_j ≤ 0, summed over
+    // active iterations: never positive, and 0 only for a sure prediction.
+    let dev = Cpu::default();
+    let (pass, _) = pass(&model(Conditioning::Prior), &dev);
+    let v = pass.transition_ll.unwrap().as_vec();
+    assert!(v.iter().all(|x| *x <= 0.0), "{v:?}");
+    assert!(v.iter().any(|x| *x < 0.0), "{v:?}");
+}
