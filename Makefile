@@ -2,7 +2,7 @@
 # Figure targets only draw from results/ and never train; specs are order-only
 # prerequisites so a fresh clone's timestamps never start a run.
 .DELETE_ON_ERROR:
-.PHONY: all figures fig3 fig4 fig5 fig6 fig7 fig8 test verify reproduce smoke bench clean deps
+.PHONY: all figures fig3 fig4 fig5 fig6 fig7 fig8 fig4-prior test verify reproduce smoke bench clean deps
 
 CARGO   ?= cargo
 SKID    := $(CARGO) run --release --locked --quiet --
@@ -20,6 +20,11 @@ all: fig4
 
 fig3 fig4 fig5 fig6 fig7 fig8: | deps
 	$(SKID) figure $@ --results $(RESULTS) --out $(FIGURES)
+
+# Fig. 4 with its 1-D row from the conditional-prior runs
+# (experiments/conditioning-prior.yaml; docs/model.md, "Conditional prior").
+fig4-prior: | deps
+	$(SKID) figure fig4 --results $(RESULTS) --out $(FIGURES)/conditioning-prior --spec synthetic-1d=conditioning-prior
 
 figures: | deps
 	$(SKID) figure all --results $(RESULTS) --out $(FIGURES)
