@@ -191,7 +191,7 @@ mod tests {
             })
             .collect();
         let dev = Cpu::default();
-        let q_t = dev.tensor_from_vec(q.clone(), (m, s));
+        let q_t = dev.tensor_from_vec(q, (m, s));
         check(
             &|x| transition_log_lik(x, &q_t).sum(),
             &random(m * s, 12),

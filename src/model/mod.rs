@@ -336,11 +336,9 @@ impl Skid {
             let tau_bar_t = dev.tensor_from_vec(tau_bar, (m, dims.sub * dims.dim));
 
             // 4. skill library: encoder, conditioning, Gumbel-softmax, decoder.
-            let prev_zs = match &carry.zs {
-                Some(zs) if mode.as_prior() => Some(values(zs)),
-                _ => None,
-            };
-            let read = match carry.zs.take() {
+            let prev = carry.zs.take();
+            let prev_zs = prev.as_ref().filter(|_| mode.as_prior()).map(values);
+            let read = match prev {
                 Some(zs) if !mode.in_encoder() => {
                     unread.push(zs);
                     None
