@@ -37,13 +37,24 @@ test: | deps
 verify: | deps
 	$(SKID) verify --results $(RESULTS)
 
-# A reviewer reruns one data set's jobs into a fresh folder, collects them,
-# draws its figures there, and compares the rerun with the stored results.
+# A reviewer reruns one data set's jobs into a fresh folder (each job runs
+# once), collects them, draws its figures there, and compares that rerun with
+# the stored results without running anything again (`skid verify --against`).
+# The report at the end: each job's verdict, the rerun's wall time, the figures;
+# the exit status is verify's, so a DEFECT fails the target.
 reproduce: | experiments/$(DATASET).yaml deps
-	$(SKID) run experiments/$(DATASET).yaml $(PROFILE) --results $(REPRO)/results
+	@mkdir -p $(REPRO)
+	@start=$$(date +%s) && \
+	  $(SKID) run experiments/$(DATASET).yaml $(PROFILE) --results $(REPRO)/results && \
+	  echo $$(( $$(date +%s) - start )) > $(REPRO)/rerun-wall-time-s
 	$(SKID) collect experiments/$(DATASET).yaml $(PROFILE) --results $(REPRO)/results
 	$(SKID) figure all --results $(REPRO)/results --out $(REPRO)/figures
-	$(SKID) verify --rerun experiments/$(DATASET).yaml $(PROFILE) --results $(RESULTS)
+	@echo "== make reproduce DATASET=$(DATASET)$(if $(strip $(PROFILE)), ($(strip $(PROFILE)))): report =="
+	@$(SKID) verify --against $(REPRO)/results experiments/$(DATASET).yaml $(PROFILE) --results $(RESULTS); \
+	  status=$$?; s=$$(cat $(REPRO)/rerun-wall-time-s); \
+	  echo "rerun wall time: $$s s ($$((s / 60)) min $$((s % 60)) s) for skid run into $(REPRO)/results (jobs already there from an earlier call are not rerun)"; \
+	  echo "redrawn figures: $(REPRO)/figures/"; \
+	  exit $$status
 
 smoke: | experiments/smoke.yaml deps
 	$(SKID) run experiments/smoke.yaml --results scratch/smoke/results
@@ -60,3 +71,12 @@ deps:
 clean:
 	$(CARGO) clean
 	rm -rf scratch
+
+# Training speed side by side with the PyTorch reference, one thread each,
+# alternating, two rounds (docs/performance.md); skips the reference where
+# torch is not installed. `make bench-vs-torch REFERENCE=../shared/reference/torch_skid`
+REFERENCE ?= ../shared/reference/torch_skid
+bench-vs-torch: | deps
+	$(CARGO) build --release --locked --quiet
+	python3 scripts/bench-vs-torch.py --skid $(CARGO_TARGET_DIR)/release/skid --reference $(REFERENCE)
+.PHONY: bench-vs-torch

@@ -1,16 +1,22 @@
 //! Draws 6 raw (unaugmented) trajectories of each simulated stand-in, the HRI task
 //! executions' cuts and the teaching demonstrations, into `figures/standins.png`, and
-//! writes the example recordings file `experiments/data/teaching-2d-standin-example.csv`.
+//! writes the example recordings file `experiments/data/teaching-2d-standin-example.csv`,
+//! and for the README's "Your own recordings": 40 demonstrations to train on
+//! (`…-recordings.csv`), 6 held-out ones (`…-heldout.csv`) and two long takes of 8
+//! boxes each (`…-take.csv`) for `skid segment`.
 //! Run: `cargo run --release --example standins`.
 
 use plotters::prelude::*;
 use skid::data::hri::HriConfig;
 use skid::data::recordings::write_csv;
 use skid::data::resample::Recording;
-use skid::data::teaching::{example_recordings, TeachingConfig};
+use skid::data::teaching::{example_range, example_recordings, example_take, TeachingConfig};
 
 const PNG: &str = "figures/standins.png";
 const CSV: &str = "experiments/data/teaching-2d-standin-example.csv";
+const HELDOUT: &str = "experiments/data/teaching-2d-standin-heldout.csv";
+const RECORDINGS: &str = "experiments/data/teaching-2d-standin-recordings.csv";
+const TAKE: &str = "experiments/data/teaching-2d-standin-take.csv";
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let hri = HriConfig::paper();
@@ -46,7 +52,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write(PNG, png_bytes)?;
     std::fs::create_dir_all("experiments/data")?;
     std::fs::write(CSV, write_csv(&teach, &["x", "y"]))?;
-    println!("wrote {PNG} and {CSV}");
+    let paper = TeachingConfig::paper();
+    std::fs::write(
+        HELDOUT,
+        write_csv(&example_range(&paper, 6..12), &["x", "y"]),
+    )?;
+    std::fs::write(
+        RECORDINGS,
+        write_csv(&example_range(&paper, 12..52), &["x", "y"]),
+    )?;
+    let takes: Vec<Recording> = (0..2).map(|i| example_take(&paper, 8, i)).collect();
+    std::fs::write(TAKE, write_csv(&takes, &["x", "y"]))?;
+    println!("wrote {PNG}, {CSV}, {RECORDINGS}, {HELDOUT} and {TAKE}");
     Ok(())
 }
 

@@ -71,6 +71,16 @@ pub fn configs() -> Result<Vec<(String, RunConfig)>> {
     Ok(out)
 }
 
+/// The configs `skid bench --digest` checks: the benchmark's, and 1-D with the
+/// conditional-prior term (`encoder-and-prior`), which adds a branch to the step.
+pub fn digest_configs() -> Result<Vec<(String, RunConfig)>> {
+    let mut out = configs()?;
+    let mut c = out[0].1.clone();
+    c.model.conditioning = crate::config::Conditioning::EncoderAndPrior;
+    out.push(("synthetic-1d-prior".to_string(), c));
+    Ok(out)
+}
+
 /// CPU time of the calling thread in ms (Linux; 10 ms resolution), NaN elsewhere.
 fn thread_cpu_ms() -> f64 {
     let stat = std::fs::read_to_string("/proc/thread-self/stat").unwrap_or_default();
@@ -109,6 +119,40 @@ pub fn time_iterations(cfg: &RunConfig, warmup: usize, iterations: usize) -> Res
     let cpu = (thread_cpu_ms() - cpu_start) / iterations as f64;
     times.sort_by(f64::total_cmp);
     Ok((times[times.len() / 2], cpu))
+}
+
+/// SHA-256 (hex) of every parameter's bits and the optimiser's moments after
+/// `steps` training steps of `cfg` from its seed, and of the evaluation that follows. Equal digests before and after
+/// a change mean the change left training bit-identical (docs/performance.md).
+pub fn param_digest(cfg: &RunConfig, steps: usize) -> Result<String> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    pool.install(|| digest_single_threaded(cfg, steps))
+}
+
+fn digest_single_threaded(cfg: &RunConfig, steps: usize) -> Result<String> {
+    use sha2::{Digest, Sha256};
+    let (mut setup, mut state) = Setup::new(cfg)?;
+    let mut batcher = crate::data::Batcher::restore(state.batcher.clone())?;
+    let dev = Cpu::default();
+    for _ in 0..steps {
+        let idx = batcher.next_batch().to_vec();
+        one_step(&mut setup, &mut state, &idx, &dev)?;
+    }
+    let mut h = Sha256::new();
+    // The evaluation pass too (Debug prints every float exactly).
+    let eval = setup.evaluate(&state);
+    let seen = (
+        &eval.metrics,
+        &eval.segmentations,
+        &eval.library,
+        &eval.conditioning,
+    );
+    h.update(format!("{seen:?}").as_bytes());
+    let moments = state.optimiser.m.iter().chain(&state.optimiser.v);
+    for v in state.params.params.iter().map(|p| &p.data).chain(moments) {
+        v.iter().for_each(|x| h.update(x.to_bits().to_le_bytes()));
+    }
+    Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
 }
 
 fn one_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu) -> Result<()> {
@@ -236,4 +280,61 @@ pub fn table(rows: &[BenchRow]) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The numeric platform the digests below were recorded on (x86-64 with
+    /// FMA and AVX2, the stored results' platform, docs/reproducibility.md):
+    /// gemm's kernel and the C library's math decide the bits.
+    const RECORDED_ON: &str = "d19933b636c2e1ed";
+
+    /// `skid bench --digest 5` before the speed work of issue 20 (commit 4742a9b).
+    const DIGESTS_5: [(&str, &str); 5] = [
+        (
+            "synthetic-1d",
+            "7b43bd7e895872bd50ea34d86121e2e518a52394c02abd701e34f144eb4e0edb",
+        ),
+        (
+            "synthetic-3d",
+            "c20d204a2237e61e8540be8988499a7330c45966436bfb861bf820478d75decb",
+        ),
+        (
+            "hri-2d-sized",
+            "9cec24db6ca42ca59e02952e86ae224c4879bb3bedd2e59d70bfd7cc36c1fb26",
+        ),
+        (
+            "teaching-2d-sized",
+            "010e686fe1581ffe7e45675f03a5d8fa1cdc356540d02bd93bdc79baf7328e83",
+        ),
+        (
+            "synthetic-1d-prior",
+            "acb6cc404154ee1ff0588a4aeb3f05b03e092904b2b0d85fbe92854b23677a9b",
+        ),
+    ];
+
+    /// Speed work must keep training bit-identical: every parameter, both Adam
+    /// moments and the evaluation after 5 steps hash as they did before it.
+    #[test]
+    fn five_training_steps_are_bit_identical_to_the_recorded_digests() {
+        let here = crate::provenance::NumericPlatform::detect().id();
+        if here != RECORDED_ON {
+            eprintln!("skipped: platform {here}, digests recorded on {RECORDED_ON}");
+            return;
+        }
+        let configs = digest_configs().unwrap();
+        assert_eq!(configs.len(), DIGESTS_5.len());
+        for ((name, cfg), (want_name, want)) in configs.iter().zip(DIGESTS_5) {
+            assert_eq!(name, want_name);
+            assert_eq!(param_digest(cfg, 5).unwrap(), want, "{name}");
+        }
+    }
+
+    #[test]
+    fn the_digest_sees_one_more_step() {
+        let (_, cfg) = &configs().unwrap()[0];
+        assert_ne!(param_digest(cfg, 1).unwrap(), param_digest(cfg, 2).unwrap());
+    }
 }

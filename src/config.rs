@@ -276,15 +276,117 @@ impl Default for TrainConfig {
     }
 }
 
+/// Which method turns the data set into segments and skill labels: SKID, or
+/// one of the classical peers of `crate::peers` (docs/peers.md).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// The paper's model, trained by `crate::training`.
+    #[default]
+    Skid,
+    /// Boundaries at minima of smoothed speed, k-means labels.
+    VelocityMinima,
+    /// A sticky AR(1) hidden Markov model fit by EM, Viterbi labels.
+    ArHmm,
+}
+
+impl Method {
+    pub fn is_skid(&self) -> bool {
+        *self == Self::Skid
+    }
+}
+
+/// Parameters of the peer methods; docs/peers.md gives the reason for each default.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PeersConfig {
+    pub velocity_minima: VelocityMinimaConfig,
+    pub ar_hmm: ArHmmConfig,
+}
+
+impl PeersConfig {
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// `method: velocity-minima` (docs/peers.md, "Velocity minima").
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VelocityMinimaConfig {
+    /// Standard deviation in steps of the Gaussian kernel that smooths the velocity.
+    pub smoothing: f64,
+    /// Shortest segment in steps: minima closer than this to a trajectory end
+    /// or to a more prominent kept minimum are dropped.
+    pub min_segment: usize,
+    /// A minimum is kept if its prominence is at least this fraction of the
+    /// trajectory's range of smoothed speed.
+    pub prominence: f64,
+    /// k-means restarts (k-means++ initialisations); the lowest inertia is kept.
+    pub restarts: usize,
+    /// Training trajectories (spread over the set) whose segments k-means fits.
+    pub fit_trajectories: usize,
+}
+
+impl Default for VelocityMinimaConfig {
+    fn default() -> Self {
+        Self {
+            smoothing: 5.0,
+            min_segment: 15,
+            prominence: 0.2,
+            restarts: 10,
+            fit_trajectories: 1000,
+        }
+    }
+}
+
+/// `method: ar-hmm` (docs/peers.md, "Sticky AR-HMM").
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ArHmmConfig {
+    /// Self-transition bonus: a prior count added to each diagonal entry of the
+    /// transition counts in the M-step (Fox et al.'s sticky kappa).
+    pub kappa: f64,
+    /// EM restarts; the highest training log-likelihood is kept.
+    pub restarts: usize,
+    /// Most EM iterations of one restart.
+    pub iterations: usize,
+    /// EM stops when the log-likelihood per step improves by less than this.
+    pub tolerance: f64,
+    /// Training trajectories (spread over the set) that EM fits.
+    pub fit_trajectories: usize,
+    /// Shortest segment in steps: shorter Viterbi runs join a neighbour.
+    pub min_segment: usize,
+}
+
+impl Default for ArHmmConfig {
+    fn default() -> Self {
+        Self {
+            kappa: 200.0,
+            restarts: 5,
+            iterations: 100,
+            tolerance: 1e-5,
+            fit_trajectories: 300,
+            min_segment: 15,
+        }
+    }
+}
+
 /// Everything one training run needs; a run is a pure function of this value.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunConfig {
+    /// Left out of the serialised config while it is SKID, so job ids stay as they were.
+    #[serde(default, skip_serializing_if = "Method::is_skid")]
+    pub method: Method,
     pub data: DataConfig,
     #[serde(default)]
     pub model: ModelConfig,
     #[serde(default)]
     pub train: TrainConfig,
+    /// Parameters of the peers; left out while they are the defaults.
+    #[serde(default, skip_serializing_if = "PeersConfig::is_default")]
+    pub peers: PeersConfig,
 }
 
 /// A hyperparameter that cannot work, named by its config path, with the fix.
@@ -307,6 +409,23 @@ fn bad(field: &str, value: impl std::fmt::Display, fix: &str) -> ConfigError {
 impl RunConfig {
     /// The config as JSON with every key a spec may set, including the
     /// optional ones the plain serialisation leaves out while they are off.
+    /// Train `iterations` iterations with every schedule shortened in proportion
+    /// (Table I's schedules span the whole run), so a quick look is the same
+    /// experiment compressed (`--iterations` of `skid run` and `skid train`).
+    pub fn shorten(&mut self, iterations: u64) {
+        let t = &mut self.train;
+        let old = t.iterations.max(1) as f64;
+        let scale = |n: u64| (n as f64 * iterations as f64 / old).round() as u64;
+        for s in [&mut t.c_d, &mut t.c_s, &mut t.temperature] {
+            s.iterations = scale(s.iterations);
+        }
+        t.restarts.iterations = scale(t.restarts.iterations).max(1);
+        for p in &mut t.phases {
+            p.start = scale(p.start);
+        }
+        t.iterations = iterations;
+    }
+
     pub fn to_full_json(&self) -> serde_json::Value {
         let mut v = serde_json::to_value(self).expect("a RunConfig serialises to JSON");
         v["train"]["ema"] = serde_json::json!(self.train.ema);
@@ -316,11 +435,14 @@ impl RunConfig {
             serde_json::to_value(&self.train.phases).expect("phases serialise to JSON");
         v["model"]["conditioning"] =
             serde_json::to_value(self.model.conditioning).expect("Conditioning serialises to JSON");
+        v["method"] = serde_json::to_value(self.method).expect("Method serialises to JSON");
+        v["peers"] = serde_json::to_value(&self.peers).expect("PeersConfig serialises to JSON");
         v
     }
 
     /// Table I defaults for a named data set (`synthetic-1d`, `synthetic-3d`,
-    /// `hri-2d-standin`, `teaching-2d-standin`).
+    /// `hri-2d-standin`, `teaching-2d-standin`), and this project's choice for
+    /// `mocap6`, which Table I has no column for.
     pub fn preset(dataset: &str) -> Result<Self, ConfigError> {
         let data = DataConfig::preset(dataset)?;
         let mut model = ModelConfig::default();
@@ -355,9 +477,24 @@ impl RunConfig {
                 train.temperature = Schedule::new(2.0, 0.5, 30_000);
                 train.mu_d = -0.5;
             }
+            // No Table I column: docs/mocap6.md gives the reasons for each value.
+            "mocap6" => {
+                model.n_max = 4;
+                model.skills = 12;
+                train.weight_decay = 5e-1;
+                train.c_d = Schedule::new(0.0, 2.0, 30_000);
+                train.gamma_d = 3.0;
+                train.gamma_s = 3.0;
+            }
             _ => unreachable!("DataConfig::preset accepted an unknown name"),
         }
-        Ok(Self { data, model, train })
+        Ok(Self {
+            method: Method::Skid,
+            data,
+            model,
+            train,
+            peers: PeersConfig::default(),
+        })
     }
 
     /// Rejects impossible values before any work starts.
@@ -471,7 +608,69 @@ impl RunConfig {
                 ));
             }
         }
+        self.validate_peers()?;
         self.data.validate()
+    }
+
+    /// The peers' parameters, checked only when a peer runs.
+    fn validate_peers(&self) -> Result<(), ConfigError> {
+        let (v, h) = (&self.peers.velocity_minima, &self.peers.ar_hmm);
+        match self.method {
+            Method::Skid => Ok(()),
+            Method::VelocityMinima => {
+                if !(v.smoothing.is_finite() && v.smoothing >= 0.0) {
+                    return Err(bad(
+                        "peers.velocity_minima.smoothing",
+                        v.smoothing,
+                        "give a kernel width in steps >= 0 (0 = no smoothing)",
+                    ));
+                }
+                if !(v.prominence.is_finite() && (0.0..1.0).contains(&v.prominence)) {
+                    return Err(bad(
+                        "peers.velocity_minima.prominence",
+                        v.prominence,
+                        "give a fraction of the speed range in [0, 1)",
+                    ));
+                }
+                for (name, n) in [
+                    ("peers.velocity_minima.min_segment", v.min_segment),
+                    ("peers.velocity_minima.restarts", v.restarts),
+                    ("peers.velocity_minima.fit_trajectories", v.fit_trajectories),
+                ] {
+                    if n == 0 {
+                        return Err(bad(name, n, "must be >= 1"));
+                    }
+                }
+                Ok(())
+            }
+            Method::ArHmm => {
+                if !(h.kappa.is_finite() && h.kappa >= 0.0) {
+                    return Err(bad(
+                        "peers.ar_hmm.kappa",
+                        h.kappa,
+                        "give a prior count >= 0 (0 = not sticky)",
+                    ));
+                }
+                if !(h.tolerance.is_finite() && h.tolerance >= 0.0) {
+                    return Err(bad(
+                        "peers.ar_hmm.tolerance",
+                        h.tolerance,
+                        "give a log-likelihood change per step >= 0",
+                    ));
+                }
+                for (name, n) in [
+                    ("peers.ar_hmm.restarts", h.restarts),
+                    ("peers.ar_hmm.iterations", h.iterations),
+                    ("peers.ar_hmm.fit_trajectories", h.fit_trajectories),
+                    ("peers.ar_hmm.min_segment", h.min_segment),
+                ] {
+                    if n == 0 {
+                        return Err(bad(name, n, "must be >= 1"));
+                    }
+                }
+                Ok(())
+            }
+        }
     }
 }
 
@@ -523,6 +722,21 @@ mod tests {
     }
 
     #[test]
+    fn peer_parameters_out_of_range_are_named_only_when_the_peer_runs() {
+        let mut c = RunConfig::preset("synthetic-1d").unwrap();
+        c.peers.ar_hmm.restarts = 0;
+        c.peers.velocity_minima.prominence = 1.5;
+        assert_eq!(c.validate(), Ok(()));
+        c.method = Method::ArHmm;
+        assert_eq!(c.validate().unwrap_err().field, "peers.ar_hmm.restarts");
+        c.method = Method::VelocityMinima;
+        assert_eq!(
+            c.validate().unwrap_err().field,
+            "peers.velocity_minima.prominence"
+        );
+    }
+
+    #[test]
     fn averaging_and_restarts_out_of_range_are_named() {
         let field = |edit: fn(&mut TrainConfig)| {
             let mut c = RunConfig::preset("synthetic-1d").unwrap();
@@ -554,7 +768,10 @@ mod tests {
         assert!(plain["train"].get("ema").is_none());
         assert!(plain["train"].get("restarts").is_none());
         assert!(plain["model"].get("conditioning").is_none());
+        assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
+        assert_eq!(full["method"], "skid");
+        assert_eq!(full["peers"]["ar_hmm"]["restarts"], 5);
         assert_eq!(full["train"]["restarts"]["candidates"], 1);
         assert_eq!(full["model"]["conditioning"], "encoder");
         let back: RunConfig = serde_json::from_value(full).unwrap();
@@ -565,6 +782,8 @@ mod tests {
             serde_json::to_value(&on).unwrap()["train"]["restarts"]["candidates"],
             4
         );
+        on.method = Method::ArHmm;
+        assert_eq!(serde_json::to_value(&on).unwrap()["method"], "ar-hmm");
         on.model.conditioning = Conditioning::Prior;
         assert_eq!(
             serde_json::to_value(&on).unwrap()["model"]["conditioning"],

@@ -1,7 +1,9 @@
-# `skid verify --rerun`: how far a rerun on another numeric platform (other
-# CPU model, SIMD level, cache sizes or crate versions) may drift from the
-# stored result, as the largest relative difference |a - b| / max(|a|, |b|)
-# over all values of a metric. On the same platform any difference fails.
+# `skid verify --rerun`: how far a rerun on another numeric platform (no FMA,
+# another C library, compiler or crate versions; docs/reproducibility.md) may
+# drift from the stored result, as the largest relative difference
+# |a - b| / max(|a|, |b|) over all values of a metric. On the same numeric
+# platform any difference fails. One chaotic run can exceed these without
+# anything being wrong; `skid verify --distribution` compares seeds instead.
 # Keys: `file:column` for CSV, `summary.json:dotted.key` for JSON,
 # `file:*` for every column of a file, a bare file name for a binary file.
 default: 0.1

@@ -9,7 +9,7 @@ use anyhow::{bail, Context};
 
 use super::slurm;
 use crate::harness::executor::Trainer;
-use crate::harness::rerun::{rerun, Tolerances, Verdict};
+use crate::harness::rerun::{compare, rerun, Comparison, Tolerances, Verdict};
 use crate::harness::{
     hashes, load_plan, progress::label, run::run_plan, Layout, Plan, PlanOptions, SeedRange,
     Settings, Shard,
@@ -23,7 +23,8 @@ pub enum HarnessCommand {
     Run(RunArgs),
     /// Collect a spec's finished jobs into results/<spec>/runs.csv and curves.csv.
     Collect(CollectArgs),
-    /// Check results/SHA256SUMS, or rerun stored jobs and compare (--rerun SPEC).
+    /// Check results/SHA256SUMS, rerun stored jobs and compare (--rerun SPEC), or
+    /// compare a finished rerun folder with the stored jobs (--against DIR SPEC).
     Verify(VerifyArgs),
     /// Plan a spec's unfinished jobs as Slurm job arrays and print the sbatch commands.
     Slurm(SlurmArgs),
@@ -31,7 +32,7 @@ pub enum HarnessCommand {
     RunOne(RunOneArgs),
 }
 
-/// Which jobs of a spec, as `skid run`, `collect` and `verify --rerun` share them.
+/// Which jobs of a spec, as `skid run`, `collect` and `verify --rerun`/`--against` share them.
 #[derive(clap::Args, Debug)]
 pub struct Selection {
     /// Only the seed indices in A..B (B excluded), or one index A.
@@ -126,8 +127,19 @@ pub struct CollectArgs {
 #[derive(clap::Args, Debug)]
 pub struct VerifyArgs {
     /// Rerun this spec's stored jobs from scratch and compare them with the stored ones.
-    #[arg(long, value_name = "SPEC")]
+    #[arg(long, value_name = "SPEC", conflicts_with_all = ["against", "spec"])]
     pub rerun: Option<PathBuf>,
+    /// Compare the finished jobs of SPEC in this results folder (as `skid run
+    /// SPEC --results DIR` filled it) with the stored ones; runs no job.
+    #[arg(long, value_name = "DIR", requires = "spec")]
+    pub against: Option<PathBuf>,
+    /// The experiment spec of `--against`.
+    #[arg(value_name = "SPEC", requires = "against")]
+    pub spec: Option<PathBuf>,
+    /// With --against: compare the seeds by their distribution instead of bit
+    /// for bit (results from another numeric platform; docs/reproducibility.md).
+    #[arg(long, requires = "against")]
+    pub distribution: bool,
     #[command(flatten)]
     pub select: Selection,
     /// Jobs rerun at once [default: all cores].
@@ -148,9 +160,11 @@ pub fn run(cmd: HarnessCommand) -> anyhow::Result<()> {
     match cmd {
         HarnessCommand::Run(a) => run_spec(&a),
         HarnessCommand::Collect(a) => collect(&a),
-        HarnessCommand::Verify(a) => match &a.rerun {
-            Some(spec) => verify_rerun(spec, &a),
-            None => verify(&a.place.results),
+        HarnessCommand::Verify(a) => match (&a.rerun, &a.against, &a.spec) {
+            (Some(spec), _, _) => verify_rerun(spec, &a),
+            (None, Some(dir), Some(spec)) if a.distribution => verify_distribution(spec, dir, &a),
+            (None, Some(dir), Some(spec)) => verify_against(dir, spec, &a),
+            _ => verify(&a.place.results),
         },
         HarnessCommand::Slurm(a) => slurm::plan(&a),
         HarnessCommand::RunOne(a) => slurm::run_one(&a),
@@ -364,10 +378,53 @@ fn verify(results: &Path) -> anyhow::Result<()> {
     }
 }
 
+impl HarnessCommand {
+    /// Whether the command trains (and so depends on the numeric platform).
+    pub fn trains(&self) -> bool {
+        match self {
+            HarnessCommand::Run(_) | HarnessCommand::RunOne(_) => true,
+            HarnessCommand::Verify(a) => a.rerun.is_some(),
+            HarnessCommand::Collect(_) | HarnessCommand::Slurm(_) => false,
+        }
+    }
+}
+
+fn verify_distribution(spec: &Path, fresh: &Path, a: &VerifyArgs) -> anyhow::Result<()> {
+    use crate::harness::distribution::{compare, fires, FAMILY_ALPHA, METRICS};
+    let plan = load_plan(spec, &plan_options(&a.select, None))?;
+    let groups = compare(&plan, &layout(&a.place), &Layout::new(fresh, None))?;
+    let mut fired = 0;
+    for g in &groups {
+        let verdict = if fires(&g.metrics) {
+            "DIFFERS "
+        } else {
+            "SAME    "
+        };
+        fired += usize::from(fires(&g.metrics));
+        println!(
+            "{verdict}{}: {} fresh vs {} stored seeds",
+            g.group, g.n_fresh, g.n_stored
+        );
+        for m in &g.metrics {
+            println!("          {m}");
+        }
+    }
+    if fired > 0 {
+        bail!(
+            "{fired} of {} sweep points differ in distribution (a metric's rank p-value ≤ {:.4}; \
+             false alarms ≤ {FAMILY_ALPHA} per point)",
+            groups.len(),
+            FAMILY_ALPHA / METRICS.len() as f64
+        );
+    }
+    println!("{} sweep points agree in distribution", groups.len());
+    Ok(())
+}
+
 fn verify_rerun(spec: &Path, a: &VerifyArgs) -> anyhow::Result<()> {
     let plan = load_plan(spec, &plan_options(&a.select, None))?;
     let tol = Tolerances::load(&a.tolerances)?;
-    let verdicts = rerun(
+    let comparison = rerun(
         &plan,
         &layout(&a.place),
         &Trainer {
@@ -376,25 +433,72 @@ fn verify_rerun(spec: &Path, a: &VerifyArgs) -> anyhow::Result<()> {
         &settings(a.jobs),
         &tol,
     )?;
-    let mut failed = 0;
-    for (job, verdict) in &verdicts {
-        failed += usize::from(!verdict.passed());
-        match verdict {
-            Verdict::Identical => println!("IDENTICAL {}", label(job)),
+    report_comparison(&comparison, false)
+}
+
+/// `skid verify --against DIR SPEC`: the comparison of `--rerun` on a rerun
+/// that is already done (`make reproduce` runs each job once this way).
+fn verify_against(dir: &Path, spec: &Path, a: &VerifyArgs) -> anyhow::Result<()> {
+    let plan = load_plan(spec, &plan_options(&a.select, None))?;
+    let rerun_layout = Layout::new(dir, None);
+    let spec_dir = rerun_layout.spec_dir(&plan.spec);
+    if !spec_dir.is_dir() {
+        bail!(
+            "`--against {}`: {} does not exist; fill it first with `skid run {} --results {}` \
+             (with the same --seeds/--iterations)",
+            dir.display(),
+            spec_dir.display(),
+            spec.display(),
+            dir.display()
+        );
+    }
+    let tol = Tolerances::load(&a.tolerances)?;
+    let stored = layout(&a.place);
+    let comparison = compare(&plan, &stored, &rerun_layout, &tol)?;
+    if comparison.judged.is_empty() {
+        let Some(iterations) = a.select.iterations else {
+            bail!(
+                "none of the {} planned jobs of `{}` is stored in {}; nothing to compare",
+                plan.jobs.len(),
+                plan.spec,
+                stored.spec_dir(&plan.spec).display()
+            );
+        };
+        println!(
+            "NOT COMPARED: shortened profile (--iterations {iterations}). Its {} jobs have \
+             their own ids and {} holds none of them (the stored runs are full length); \
+             nothing was compared.",
+            plan.jobs.len(),
+            stored.spec_dir(&plan.spec).display()
+        );
+        return Ok(());
+    }
+    report_comparison(&comparison, true)
+}
+
+/// One line per job (and per metric for another platform); fails if any did not reproduce.
+fn report_comparison(c: &Comparison, with_time: bool) -> anyhow::Result<()> {
+    for j in &c.judged {
+        let time = match j.rerun_wall_time_s {
+            Some(t) if with_time => format!(" (rerun {t:.1} s)"),
+            _ => String::new(),
+        };
+        let job = format!("{}{time}", label(&j.job));
+        match &j.verdict {
+            Verdict::Identical => println!("IDENTICAL {job}"),
             Verdict::Defect { files } => println!(
-                "DEFECT    {}: same platform fingerprint but different: {}",
-                label(job),
+                "DEFECT    {job}: same numeric platform but different: {}",
                 files.join(", ")
             ),
-            Verdict::Failed(e) => println!("FAILED    {}: {e}", label(job)),
+            Verdict::Failed(e) => println!("FAILED    {job}: {e}"),
             Verdict::OtherPlatform {
                 stored,
-                here,
+                rerun,
                 diffs,
             } => {
                 println!(
-                    "PLATFORM  {}: different platform (stored {stored}, here {here})",
-                    label(job)
+                    "PLATFORM  {job}: another numeric platform (stored {stored}, rerun {rerun}); \
+                     single runs may differ there, compare seeds with `skid verify --distribution`"
                 );
                 for d in diffs {
                     let mark = if d.passed() { "pass" } else { "FAIL" };
@@ -406,12 +510,20 @@ fn verify_rerun(spec: &Path, a: &VerifyArgs) -> anyhow::Result<()> {
             }
         }
     }
+    for job in &c.not_stored {
+        println!("NOT STORED {}: no stored job to compare with", label(job));
+    }
+    let not_stored = match c.not_stored.len() {
+        0 => String::new(),
+        n => format!(", {n} not stored (not compared)"),
+    };
+    let failed = c.failures();
     if failed > 0 {
         bail!(
-            "{failed} of {} rerun jobs did not reproduce",
-            verdicts.len()
+            "{failed} of {} compared jobs did not reproduce{not_stored}",
+            c.judged.len()
         );
     }
-    println!("{} jobs reproduced", verdicts.len());
+    println!("{} jobs reproduced{not_stored}", c.judged.len());
     Ok(())
 }

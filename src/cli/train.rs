@@ -11,20 +11,29 @@ use crate::training::{self, Progress, RunOptions};
 #[derive(clap::Args, Debug)]
 pub struct TrainArgs {
     /// Data set preset with its Table I hyperparameters: synthetic-1d, synthetic-3d,
-    /// hri-2d-standin, teaching-2d-standin (the last two are simulated stand-ins).
+    /// hri-2d-standin, teaching-2d-standin (the last two are simulated stand-ins),
+    /// mocap6 (real CMU recordings; no Table I column: docs/mocap6.md).
     #[arg(long, default_value = "synthetic-1d")]
     dataset: String,
     /// Train on recorded demonstrations from this CSV file (long layout, see
     /// docs/data.md) instead of the preset's data; hyperparameters stay the preset's.
     #[arg(long, value_name = "FILE")]
     data_csv: Option<PathBuf>,
+    /// With --data-csv: train on this many augmented copies of the training
+    /// demonstrations (Eq. augmentation), each demonstration used equally often.
+    #[arg(long, value_name = "N", requires = "data_csv")]
+    augment: Option<usize>,
+    /// With --augment: the largest marginal std of the augmentation, in the file's units.
+    #[arg(long, value_name = "STD", requires = "augment")]
+    augmentation_std: Option<f64>,
     /// A JSON or YAML file with a full RunConfig (replaces --dataset).
     #[arg(long)]
     config: Option<PathBuf>,
     /// Run seed (parameter init, batching and latent noise).
     #[arg(long)]
     seed: Option<u64>,
-    /// Training iterations (Table I: 30000).
+    /// Training iterations (Table I: 30000); the capacity and temperature
+    /// schedules are shortened in proportion, as `skid run --iterations` does.
     #[arg(long)]
     iterations: Option<i64>,
     /// Evaluate on the test set every this many iterations.
@@ -51,6 +60,10 @@ pub fn run(args: TrainArgs) -> Result<()> {
     };
     if let Some(path) = &args.data_csv {
         cfg.data = DataConfig::recordings(&path.to_string_lossy());
+        if let DataSource::Csv(csv) = &mut cfg.data.source {
+            csv.train_trajectories = args.augment;
+            csv.augmentation_std = args.augmentation_std.unwrap_or(0.0);
+        }
     }
     if let Some(seed) = args.seed {
         cfg.train.seed = seed;
@@ -59,7 +72,7 @@ pub fn run(args: TrainArgs) -> Result<()> {
         if it <= 0 {
             bail!("--iterations {it}: train for at least 1 iteration");
         }
-        cfg.train.iterations = it as u64;
+        cfg.shorten(it as u64);
     }
     if let Some(e) = args.eval_every {
         cfg.train.eval_every = e;

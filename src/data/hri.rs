@@ -136,6 +136,7 @@ pub fn generate_hri(cfg: &DataConfig, hri: &HriConfig) -> Dataset {
         goal_positions: hri.goals.clone(),
         true_skills: g * (g - 1),
         task_skills: hri.task_skills(),
+        demo_duration: None,
     }
 }
 

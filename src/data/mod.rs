@@ -12,6 +12,7 @@
 
 pub mod augment;
 pub mod batch;
+pub mod cuts;
 pub mod hri;
 pub mod human;
 pub mod minjerk;
@@ -33,6 +34,7 @@ use crate::config::ConfigError;
 
 pub use augment::Augmenter;
 pub use batch::{BatchError, Batcher, BatcherState};
+pub use cuts::{CutUnit, CutsConfig};
 pub use hri::HriConfig;
 pub use human::HumanVariation;
 pub use presets::PRESETS;
@@ -124,6 +126,12 @@ pub struct Dataset {
     /// and teaching sets, the task cycle's transitions for HRI. Missed skills count
     /// only these.
     pub task_skills: Vec<usize>,
+    /// Median duration of the training trajectories before resampling, in the
+    /// recordings' own time units (the CSV's time column): of the cuts when the
+    /// config cuts recordings, of the demonstrations otherwise. `None` for the
+    /// generated data sets, whose unit is the step (T steps per trajectory).
+    /// The default window of streaming segmentation; not part of any config.
+    pub demo_duration: Option<f64>,
 }
 
 /// Why a data set could not be made: a bad config, or a bad recordings file.

@@ -5,18 +5,23 @@
 use std::path::Path;
 
 use super::{
-    min_distance, CsvConfig, DataConfig, DataSource, HriConfig, HumanVariation, SyntheticConfig,
-    TeachingConfig,
+    min_distance, CsvConfig, CutUnit, CutsConfig, DataConfig, DataSource, HriConfig,
+    HumanVariation, SyntheticConfig, TeachingConfig,
 };
 use crate::config::ConfigError;
 
 /// Names accepted by [`DataConfig::preset`]; the stand-ins say so in their names.
-pub const PRESETS: [&str; 4] = [
+pub const PRESETS: [&str; 5] = [
     "synthetic-1d",
     "synthetic-3d",
     "hri-2d-standin",
     "teaching-2d-standin",
+    "mocap6",
 ];
+
+/// The converted CMU mocap6 recordings (`experiments/data/mocap6/SOURCE.md`),
+/// relative to the repository root, the working directory of the harness.
+pub const MOCAP6_CSV: &str = "experiments/data/mocap6/mocap6.csv";
 
 /// T of the paper (Sec. III-A).
 const STEPS: usize = 200;
@@ -47,6 +52,7 @@ impl DataConfig {
             ])),
             "hri-2d-standin" => DataSource::HriStandin(HriConfig::paper()),
             "teaching-2d-standin" => DataSource::TeachingStandin(TeachingConfig::paper()),
+            "mocap6" => DataSource::Csv(CsvConfig::mocap6()),
             _ => {
                 return Err(bad(
                     "data.name",
@@ -326,6 +332,26 @@ impl TeachingConfig {
 }
 
 impl CsvConfig {
+    /// mocap6 (docs/mocap6.md): random cuts of 5 to 10 s (1 to 4 exercise
+    /// segments, mostly 2 or 3) from all 6 sequences for training, augmented
+    /// to 10,000; the test cuts come from the same 6 sequences, as the
+    /// unsupervised literature evaluates on the sequences it fits.
+    pub fn mocap6() -> Self {
+        Self {
+            path: MOCAP6_CSV.into(),
+            test_fraction: 0.0,
+            train_trajectories: Some(10_000),
+            test_trajectories: None,
+            augmentation_std: 0.3,
+            cuts: Some(CutsConfig {
+                count: 2_000,
+                test_count: Some(200),
+                length: [5.0, 10.0],
+                unit: CutUnit::Time,
+            }),
+        }
+    }
+
     /// Checks the fields and that the file exists; its contents are checked when it is read.
     pub fn validate(&self) -> Result<(), ConfigError> {
         if !Path::new(&self.path).is_file() {
@@ -336,11 +362,22 @@ impl CsvConfig {
             ));
         }
         let f = self.test_fraction;
-        if !(f > 0.0 && f < 1.0) {
+        if !(f > 0.0 && f < 1.0) && f != 0.0 {
             return Err(bad(
                 "data.source.test_fraction",
                 f,
-                "hold out a fraction in (0, 1) of the demonstrations, e.g. 0.1",
+                "hold out a fraction in (0, 1) of the demonstrations, e.g. 0.1 (or 0 with cuts.test_count: test cuts from the training recordings)",
+            ));
+        }
+        if let Some(cuts) = &self.cuts {
+            cuts.validate()?;
+        }
+        let test_cuts = self.cuts.as_ref().is_some_and(|c| c.test_count.is_some());
+        if f == 0.0 && !test_cuts {
+            return Err(bad(
+                "data.source.test_fraction",
+                f,
+                "holding out no demonstration needs test cuts from the training recordings: add cuts.test_count, or hold out a fraction in (0, 1), e.g. 0.1",
             ));
         }
         for (field, n) in [
@@ -518,7 +555,7 @@ mod tests {
                 ConfigError {
                     field: "data.name".into(),
                     value: name.into(),
-                    fix: "use one of: synthetic-1d, synthetic-3d, hri-2d-standin, teaching-2d-standin".into()
+                    fix: "use one of: synthetic-1d, synthetic-3d, hri-2d-standin, teaching-2d-standin, mocap6".into()
                 }
             );
         }

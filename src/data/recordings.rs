@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::augment::Augmenter;
+use super::cuts::{draw_cuts, median, CutsConfig};
 use super::resample::{augmented, base_of, unaugmented, Base, Recording, TimedTruth};
 use super::{stream_rng, DataConfig, Dataset};
 
@@ -38,6 +39,12 @@ pub struct CsvConfig {
     /// so d_min, are unknown for recordings).
     #[serde(default)]
     pub augmentation_std: f64,
+    /// Random cuts of the recordings (issue 17, item 3; `src/data/cuts.rs`):
+    /// training (and, with `test_count`, test) trajectories are windows of the
+    /// recordings rather than whole ones. Left out of the serialised config while
+    /// absent, so configs without cuts keep their job ids.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cuts: Option<CutsConfig>,
 }
 
 fn default_test_fraction() -> f64 {
@@ -52,6 +59,7 @@ impl CsvConfig {
             train_trajectories: None,
             test_trajectories: None,
             augmentation_std: 0.0,
+            cuts: None,
         }
     }
 }
@@ -468,34 +476,44 @@ pub fn write_csv(recs: &[Recording], dim_names: &[&str]) -> String {
 const SPLIT: u64 = 31;
 const AUGMENT_TRAIN: u64 = 32;
 const AUGMENT_TEST: u64 = 33;
+const CUT_TRAIN: u64 = 34;
+const CUT_TEST: u64 = 35;
 
-/// The data set of a CSV file: demonstrations split by the data seed, resampled to
-/// T steps and augmented when the config asks.
+/// The data set of a CSV file: demonstrations split by the data seed, cut when the
+/// config asks, resampled to T steps and augmented when the config asks.
 pub fn generate_csv(cfg: &DataConfig, csv: &CsvConfig) -> Result<Dataset, CsvError> {
     let loaded = load_csv(Path::new(&csv.path))?;
-    if loaded.len() < 2 {
-        return Err(CsvError {
-            file: csv.path.clone(),
-            row: None,
-            column: None,
-            problem: format!("the file holds {} demonstration(s)", loaded.len()),
-            fix: "give at least 2 demonstrations: one to train on and one to test".into(),
-        });
+    let needed = if csv.test_fraction > 0.0 { 2 } else { 1 };
+    if loaded.len() < needed {
+        return Err(fail(
+            csv,
+            None,
+            format!("the file holds {} demonstration(s)", loaded.len()),
+            "give at least 2 demonstrations: one to train on and one to test".into(),
+        ));
     }
-    let mut bases = Vec::with_capacity(loaded.len());
-    for l in &loaded {
-        bases.push(base_of(&l.recording, cfg.steps).map_err(|p| CsvError {
-            file: csv.path.clone(),
-            row: Some(l.first_row),
-            column: None,
-            problem: format!("demonstration `{}`: {p}", l.recording.id),
-            fix: format!(
-                "merge or drop its shortest segment, or raise data.steps above {}",
-                cfg.steps
-            ),
-        })?);
-    }
-    let (train, test) = split(bases, csv.test_fraction, cfg.seed);
+    let (train_idx, test_idx) = split(loaded.len(), csv.test_fraction, cfg.seed);
+    let (train, test, durations) = match &csv.cuts {
+        None => {
+            // Every demonstration is checked, in file order, before the split is used.
+            let whole: Vec<Base> = loaded
+                .iter()
+                .map(|l| whole_base(cfg, csv, l))
+                .collect::<Result<_, _>>()?;
+            let take =
+                |idx: &[usize]| -> Vec<Base> { idx.iter().map(|&i| whole[i].clone()).collect() };
+            let durations = train_idx
+                .iter()
+                .map(|&i| duration(&loaded[i].recording))
+                .collect();
+            (take(&train_idx), take(&test_idx), durations)
+        }
+        Some(cuts) => {
+            let pick =
+                |idx: &[usize]| -> Vec<&Loaded> { idx.iter().map(|&i| &loaded[i]).collect() };
+            cut_sets(cfg, csv, cuts, &pick(&train_idx), &pick(&test_idx))?
+        }
+    };
     let dim = loaded[0].recording.dim;
     let augmenter = Augmenter::with_max_std(cfg.steps, csv.augmentation_std);
     let prepare = |bases: &[Base], count: Option<usize>, domain: u64| match count {
@@ -525,22 +543,107 @@ pub fn generate_csv(cfg: &DataConfig, csv: &CsvConfig) -> Result<Dataset, CsvErr
         goal_positions: Vec::new(),
         true_skills: skills.iter().max().map_or(0, |m| m + 1),
         task_skills,
+        demo_duration: median(&durations),
     })
 }
 
-/// (train, test) bases: ceil(fraction · n) demonstrations, at least 1 and at most
-/// n − 1, drawn by the data seed, are held out.
-fn split(mut bases: Vec<Base>, fraction: f64, seed: u64) -> (Vec<Base>, Vec<Base>) {
-    let n = bases.len();
+/// An error about `csv`'s file at `row`.
+fn fail(csv: &CsvConfig, row: Option<usize>, problem: String, fix: String) -> CsvError {
+    CsvError {
+        file: csv.path.clone(),
+        row,
+        column: None,
+        problem,
+        fix,
+    }
+}
+
+/// A recording's time span.
+fn duration(r: &Recording) -> f64 {
+    r.times[r.times.len() - 1] - r.times[0]
+}
+
+/// A whole demonstration resampled to T steps, or why its segments do not fit.
+fn whole_base(cfg: &DataConfig, csv: &CsvConfig, l: &Loaded) -> Result<Base, CsvError> {
+    base_of(&l.recording, cfg.steps).map_err(|p| {
+        fail(
+            csv,
+            Some(l.first_row),
+            format!("demonstration `{}`: {p}", l.recording.id),
+            format!(
+                "merge or drop its shortest segment, or raise data.steps above {}",
+                cfg.steps
+            ),
+        )
+    })
+}
+
+/// (train, test) bases and the training cuts' durations: training cuts from the
+/// training recordings; test cuts from the test recordings (from the training
+/// recordings when none is held out), or without `test_count` the test
+/// recordings whole.
+fn cut_sets(
+    cfg: &DataConfig,
+    csv: &CsvConfig,
+    cuts: &CutsConfig,
+    train: &[&Loaded],
+    test: &[&Loaded],
+) -> Result<(Vec<Base>, Vec<Base>, Vec<f64>), CsvError> {
+    let mut cut_from = train.to_vec();
+    if cuts.test_count.is_some() {
+        cut_from.extend(test.iter().copied());
+    }
+    let recs: Vec<&Recording> = cut_from.iter().map(|l| &l.recording).collect();
+    cuts.check_fits(&recs)
+        .map_err(|(i, problem, fix)| fail(csv, Some(cut_from[i].first_row), problem, fix))?;
+    let draw = |from: &[&Loaded], count: usize, domain: u64| {
+        let recs: Vec<&Recording> = from.iter().map(|l| &l.recording).collect();
+        draw_cuts(
+            cuts,
+            &recs,
+            count,
+            cfg.steps,
+            &mut stream_rng(cfg.seed, domain, 0),
+        )
+    };
+    let train_cuts = draw(train, cuts.count, CUT_TRAIN);
+    let durations = train_cuts.iter().map(|c| c.duration).collect();
+    let test = match cuts.test_count {
+        Some(n) => {
+            let from = if test.is_empty() { train } else { test };
+            draw(from, n, CUT_TEST)
+                .into_iter()
+                .map(|c| c.base)
+                .collect()
+        }
+        None => test
+            .iter()
+            .map(|l| {
+                whole_base(cfg, csv, l).map_err(|mut e| {
+                    e.fix.push_str(
+                        " (it is a held-out test recording: cuts.test_count cuts it too)",
+                    );
+                    e
+                })
+            })
+            .collect::<Result<_, _>>()?,
+    };
+    let train = train_cuts.into_iter().map(|c| c.base).collect();
+    Ok((train, test, durations))
+}
+
+/// (train, test) indices of n demonstrations: ceil(fraction · n) of them, at
+/// least 1 and at most n − 1, drawn by the data seed, are held out; none for a
+/// fraction of 0 (test cuts then come from the training recordings).
+fn split(n: usize, fraction: f64, seed: u64) -> (Vec<usize>, Vec<usize>) {
+    if fraction == 0.0 {
+        return ((0..n).collect(), Vec::new());
+    }
     let held = ((fraction * n as f64).ceil() as usize).clamp(1, n - 1);
     let mut order: Vec<usize> = (0..n).collect();
     order.shuffle(&mut stream_rng(seed, SPLIT, 0));
     let mut test_idx = order[..held].to_vec();
     test_idx.sort_unstable();
-    let mut test = Vec::with_capacity(held);
-    for &i in test_idx.iter().rev() {
-        test.push(bases.remove(i));
-    }
-    test.reverse();
-    (bases, test)
+    let train_idx = (0..n).filter(|i| !test_idx.contains(i)).collect();
+    (train_idx, test_idx)
 }

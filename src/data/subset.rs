@@ -31,6 +31,7 @@ impl Dataset {
             goal_positions: self.goal_positions.clone(),
             true_skills: self.true_skills,
             task_skills: self.task_skills.clone(),
+            demo_duration: self.demo_duration,
         }
     }
 }

@@ -41,6 +41,7 @@ pub fn generate_synthetic(cfg: &DataConfig, syn: &SyntheticConfig) -> Dataset {
         goal_positions: syn.goals.clone(),
         true_skills: g * (g - 1),
         task_skills: (0..g * (g - 1)).collect(),
+        demo_duration: None,
     }
 }
 

@@ -42,6 +42,8 @@ pub struct TeachingConfig {
 }
 
 const TRAIN_DEMO: u64 = 21;
+/// The random stream of the example takes ([`example_take`]).
+const TAKE: u64 = 29;
 const TEST_DEMO: u64 = 22;
 const AUGMENT_TRAIN: u64 = 23;
 const AUGMENT_TEST: u64 = 24;
@@ -111,6 +113,7 @@ pub fn generate_teaching(cfg: &DataConfig, teach: &TeachingConfig) -> Dataset {
         goal_positions: teach.goals.clone(),
         true_skills: g * (g - 1),
         task_skills: (0..g * (g - 1)).collect(),
+        demo_duration: None,
     }
 }
 
@@ -153,9 +156,28 @@ pub fn demonstrate(teach: &TeachingConfig, i: usize, rng: &mut Pcg64) -> Recordi
 /// The first `n` training demonstrations of data seed 0, as recorded (before
 /// resampling and augmentation): for looking at and for the example CSV file.
 pub fn example_recordings(teach: &TeachingConfig, n: usize) -> Vec<Recording> {
-    (0..n)
+    example_range(teach, 0..n)
+}
+
+/// Training demonstrations `range` of data seed 0, as recorded: the example
+/// file holds 0..6, the held-out example file 6..12.
+pub fn example_range(teach: &TeachingConfig, range: std::ops::Range<usize>) -> Vec<Recording> {
+    range
         .map(|i| demonstrate(teach, i, &mut stream_rng(0, TRAIN_DEMO, i as u64)))
         .collect()
+}
+
+/// A whole take of `boxes` boxes moved one after another by the same person
+/// (2 · `boxes` skills, several times a demonstration's length), from its own
+/// random stream: a long recording for `skid segment`'s streaming.
+pub fn example_take(teach: &TeachingConfig, boxes: usize, i: usize) -> Recording {
+    let cfg = TeachingConfig {
+        boxes: vec![boxes],
+        ..teach.clone()
+    };
+    let mut take = demonstrate(&cfg, i, &mut stream_rng(0, TAKE, i as u64));
+    take.id = format!("take-{i}");
+    take
 }
 
 /// Source, target, source, ... target of `k` boxes among `g` places: each place

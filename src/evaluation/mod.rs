@@ -74,12 +74,35 @@ pub fn evaluate(
     let test_ll = mean_log_lik(&segmentations, test, p_sigma);
     let library: Vec<Vec<f32>> = model.library(w).iter().map(|s| stdz.invert(s)).collect();
     let conditioning = model.conditioning();
+    assemble(
+        segmentations,
+        test_ll,
+        library,
+        conditioning,
+        model.cfg.skills,
+        data,
+    )
+}
+
+/// An [`Evaluation`] of any method's segmentations of `data.test` (SKID's test
+/// model, or a peer of `crate::peers`): the empirical transitions and, where
+/// the data have ground truth, every ground-truth metric. `library` holds the
+/// `skills` learned skills in data units, `conditioning` the method's S × S
+/// row-stochastic skill-transition matrix.
+pub fn assemble(
+    segmentations: Vec<Segmentation>,
+    test_ll: f64,
+    library: Vec<Vec<f32>>,
+    conditioning: Vec<Vec<f64>>,
+    skills: usize,
+    data: &Dataset,
+) -> Evaluation {
     let skill_seqs: Vec<Vec<usize>> = segmentations
         .iter()
         .map(|s| s.segments.iter().map(|g| g.2).collect())
         .collect();
     let empirical_transitions =
-        metrics::row_normalize(&metrics::transition_counts(&skill_seqs, model.cfg.skills));
+        metrics::row_normalize(&metrics::transition_counts(&skill_seqs, skills));
     let mut m = Metrics {
         test_ll,
         ..Default::default()
@@ -92,7 +115,7 @@ pub fn evaluate(
             &truths,
             &library,
             &conditioning,
-            model,
+            skills,
             data,
         );
     }
@@ -145,13 +168,24 @@ pub fn segment_all(model: &Skid, w: &[C2], inputs: &Inputs, priors: Priors) -> V
 
 /// Mean Gaussian log-likelihood with constants of the reconstructions.
 fn mean_log_lik(segs: &[Segmentation], inputs: &Inputs, sigma: f64) -> f64 {
-    let row = inputs.steps * inputs.dim;
+    mean_reconstruction_log_lik(segs, &inputs.x, inputs.steps * inputs.dim, sigma)
+}
+
+/// Mean over trajectories of `log N(x | canvas, sigma² I)` with constants, for
+/// trajectories of `row` standardised values stored one after another in `x`:
+/// the test log-likelihood of the module docs.
+pub fn mean_reconstruction_log_lik(
+    segs: &[Segmentation],
+    x: &[f32],
+    row: usize,
+    sigma: f64,
+) -> f64 {
     let constant = row as f64 * (sigma.ln() + 0.5 * (2.0 * std::f64::consts::PI).ln());
     let total: f64 = segs
         .iter()
         .enumerate()
         .map(|(i, s)| {
-            let x = &inputs.x[i * row..(i + 1) * row];
+            let x = &x[i * row..(i + 1) * row];
             let sq: f64 = x
                 .iter()
                 .zip(&s.canvas)
@@ -197,7 +231,7 @@ fn score_against_truth(
     truths: &[&GroundTruth],
     library: &[Vec<f32>],
     conditioning: &[Vec<f64>],
-    model: &Skid,
+    skills: usize,
     data: &Dataset,
 ) {
     let steps = data.steps;
@@ -209,7 +243,7 @@ fn score_against_truth(
     m.segment_accuracy = Some(metrics::segment_count_accuracy(&pred_n, &true_n));
     let pred_l: Vec<Vec<usize>> = segs.iter().map(|s| step_labels(s, steps)).collect();
     let true_l: Vec<Vec<usize>> = truths.iter().map(|g| true_step_labels(g, steps)).collect();
-    let labels = metrics::label_accuracy(&pred_l, &true_l, model.cfg.skills, data.true_skills);
+    let labels = metrics::label_accuracy(&pred_l, &true_l, skills, data.true_skills);
     m.label_accuracy = Some(labels.accuracy);
     if !data.goal_positions.is_empty() {
         let dim = data.dim;

@@ -64,7 +64,7 @@ fn longest(job: &JobFiles) -> &Trajectory {
 }
 
 /// x and y ranges with equal units per pixel on a plot of `px` pixels.
-fn equal_aspect(
+pub(super) fn equal_aspect(
     points: impl IntoIterator<Item = (f64, f64)>,
     px: (f64, f64),
 ) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
@@ -81,7 +81,7 @@ fn equal_aspect(
 }
 
 /// A filled arrowhead at the end of `path`, pointing along its last steps.
-fn arrowhead(path: &[(f64, f64)], len: f64) -> Option<Vec<(f64, f64)>> {
+pub(super) fn arrowhead(path: &[(f64, f64)], len: f64) -> Option<Vec<(f64, f64)>> {
     let tip = *path.last()?;
     let from = path[path.len().saturating_sub(6)];
     let (dx, dy) = (tip.0 - from.0, tip.1 - from.1);

@@ -10,6 +10,7 @@
 //! them. A figure with some data sets missing is drawn, with those rows marked
 //! "not yet run".
 
+pub mod apply;
 pub mod data;
 mod fig3;
 mod fig4;
@@ -312,7 +313,7 @@ fn render_on<DB: DrawingBackend>(fig: &impl Render, root: &Area<DB>) -> Plot {
 }
 
 /// 8-bit RGB PNG; deterministic bytes for the same pixels.
-fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, png::EncodingError> {
+pub(crate) fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, png::EncodingError> {
     let mut bytes = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut bytes, w, h);

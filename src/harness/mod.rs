@@ -6,11 +6,13 @@
 //! expands it into jobs, [`run`] executes them through an [`executor::Executor`]
 //! with [`lock`]s and [`atomic`] writes, stops cleanly on a signal
 //! ([`interrupt`]) and marks unfinished jobs ([`status`]), [`record`] writes `job.yaml`,
-//! [`hashes`] keeps `SHA256SUMS`, [`rerun`] reproduces stored jobs, and
+//! [`hashes`] keeps `SHA256SUMS`, [`rerun`] reproduces stored jobs, [`distribution`]
+//! compares seeds across numeric platforms, and
 //! [`slurm`] plans a spec's jobs as Slurm job arrays.
 //! `docs/harness.md` describes the spec format and the results layout.
 pub mod atomic;
 pub mod diagnose;
+pub mod distribution;
 pub mod executor;
 pub mod hashes;
 pub mod interrupt;

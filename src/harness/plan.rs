@@ -228,7 +228,7 @@ fn resolve(
     let mut config = deserialize(spec, &tree)?;
     config.train.seed = derive_seed(&spec.name, &values, seed_index);
     if let Some(it) = iterations {
-        shorten(&mut config, it);
+        config.shorten(it);
     }
     config
         .validate()
@@ -240,22 +240,6 @@ fn resolve(
         point: values,
         config,
     })
-}
-
-/// `--iterations I`: train I iterations, with every schedule shortened in proportion
-/// (Table I's schedules span the whole run), so a quick look is the same experiment compressed.
-fn shorten(config: &mut RunConfig, iterations: u64) {
-    let t = &mut config.train;
-    let old = t.iterations.max(1) as f64;
-    let scale = |n: u64| (n as f64 * iterations as f64 / old).round() as u64;
-    for s in [&mut t.c_d, &mut t.c_s, &mut t.temperature] {
-        s.iterations = scale(s.iterations);
-    }
-    t.restarts.iterations = scale(t.restarts.iterations).max(1);
-    for p in &mut t.phases {
-        p.start = scale(p.start);
-    }
-    t.iterations = iterations;
 }
 
 /// The merged tree as a [`RunConfig`]; a type the merge could not check (e.g. a
@@ -310,9 +294,28 @@ pub fn canonical_json(v: &J) -> String {
     }
 }
 
-/// The SHA-256 (hex) of a config's canonical JSON.
+/// The version of the numerics: bump it with any change that alters the bits of
+/// a training run (a kernel, a math library, a crate version, the order of a
+/// sum), so new runs get new job ids and never mix with old ones in one table,
+/// while old results stay verifiable at their recorded commit
+/// (docs/reproducibility.md). Version 1 is every result up to now.
+pub const NUMERIC_VERSION: u32 = 1;
+
+/// The job id of a config under [`NUMERIC_VERSION`] ([`job_id_at`]).
 pub fn job_id(config: &RunConfig) -> String {
+    job_id_at(config, NUMERIC_VERSION)
+}
+
+/// The SHA-256 (hex) of a config's canonical JSON; from numeric version 2 on,
+/// of `{"config": …, "numeric_version": N}` instead, so version 1 keeps the ids
+/// of every stored result.
+pub fn job_id_at(config: &RunConfig, numeric_version: u32) -> String {
     let tree = serde_json::to_value(config).expect("a RunConfig serialises to JSON");
+    let tree = if numeric_version <= 1 {
+        tree
+    } else {
+        serde_json::json!({ "config": tree, "numeric_version": numeric_version })
+    };
     hex(&Sha256::digest(canonical_json(&tree).as_bytes()))
 }
 
@@ -334,6 +337,24 @@ mod tests {
             opts,
         )
         .unwrap()
+    }
+
+    /// Version 1 is the plain hash of the config (the ids under results/);
+    /// every later version gives every config a new id.
+    #[test]
+    fn the_numeric_version_enters_the_job_id_from_version_2() {
+        let cfg = crate::config::RunConfig::preset("synthetic-1d").unwrap();
+        let tree = serde_json::to_value(&cfg).unwrap();
+        let plain = hex(&Sha256::digest(canonical_json(&tree).as_bytes()));
+        assert_eq!(
+            NUMERIC_VERSION, 1,
+            "a numeric version bump needs results/ rerun"
+        );
+        assert_eq!(job_id(&cfg), plain);
+        assert_eq!(job_id_at(&cfg, 1), plain);
+        let v2 = job_id_at(&cfg, 2);
+        assert_ne!(v2, plain);
+        assert_ne!(job_id_at(&cfg, 3), v2);
     }
 
     #[test]

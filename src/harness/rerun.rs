@@ -1,8 +1,16 @@
-//! `skid verify --rerun`: run stored jobs again from scratch in a temporary
-//! folder and compare. Same bits: reproduced. Different bits on the same
-//! numeric platform: a defect (a run must be a pure function of its config).
-//! Different platform: the largest relative difference per metric, judged
-//! against the tolerances in a YAML file (`experiments/tolerances.yaml`).
+//! Comparing a rerun of stored jobs with the stored results.
+//!
+//! `skid verify --against DIR SPEC` judges a finished rerun folder (what
+//! `skid run SPEC --results DIR` filled; `make reproduce` makes one) and runs
+//! nothing. `skid verify --rerun SPEC` runs the stored jobs again from scratch
+//! into a temporary folder, then makes the same comparison ([`rerun`] calls
+//! [`compare`]). Same bits: reproduced. Different bits on the same numeric
+//! platform (`provenance::NumericPlatform`): a defect (a run must be a pure
+//! function of its config). Different platform: the largest relative
+//! difference per metric, judged against the tolerances in a YAML file
+//! (`experiments/tolerances/cross-platform.yaml`); the fair test there is
+//! `skid verify --distribution` (`super::distribution`).
+//! [`decide`] is the one place where the verdict is taken.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -15,7 +23,7 @@ use super::executor::Executor;
 use super::plan::{Job, Plan};
 use super::record::{JobRecord, JOB_FILE};
 use super::run::{run_plan, Layout, Settings};
-use crate::provenance::Platform;
+use super::status::Unfinished;
 
 /// Largest allowed relative difference per metric (`curve.csv:test_ll`,
 /// `summary.json:final.test_ll`, `segments.csv:*` for every column of a file,
@@ -65,15 +73,15 @@ impl MetricDiff {
 pub enum Verdict {
     /// Every output file is byte-identical.
     Identical,
-    /// Same platform fingerprint, different files: a defect.
+    /// Same numeric platform, different files: a defect.
     Defect { files: Vec<String> },
     /// Another numeric platform: per-metric differences against tolerances.
     OtherPlatform {
         stored: String,
-        here: String,
+        rerun: String,
         diffs: Vec<MetricDiff>,
     },
-    /// The rerun itself failed.
+    /// The job did not finish in the rerun (failed, interrupted, never started).
     Failed(String),
 }
 
@@ -87,20 +95,135 @@ impl Verdict {
     }
 }
 
-/// Reruns the stored jobs of `plan` (those not stored are skipped) and judges each.
+/// One compared job.
+#[derive(Clone, Debug)]
+pub struct Judged {
+    pub job: Job,
+    pub verdict: Verdict,
+    /// `wall_time_s` of the rerun's `job.yaml`, if the job finished there.
+    pub rerun_wall_time_s: Option<f64>,
+}
+
+/// A rerun folder against the stored results, job by job.
+#[derive(Clone, Debug, Default)]
+pub struct Comparison {
+    /// The planned jobs that are stored, in plan order.
+    pub judged: Vec<Judged>,
+    /// Planned jobs with no stored counterpart (other seeds, or another
+    /// `--iterations`, which gives other job ids): nothing to compare.
+    pub not_stored: Vec<Job>,
+}
+
+impl Comparison {
+    /// How many compared jobs did not reproduce.
+    pub fn failures(&self) -> usize {
+        self.judged.iter().filter(|j| !j.verdict.passed()).count()
+    }
+}
+
+/// The verdict on one job from its stored and rerun `job.yaml`, the output
+/// files that differ (never `job.yaml`) and their per-metric differences.
+/// Whether two records come from the same numeric platform is decided here
+/// and nowhere else.
+pub fn decide(
+    stored: &JobRecord,
+    rerun: &JobRecord,
+    differing: Vec<String>,
+    diffs: Vec<MetricDiff>,
+) -> Verdict {
+    if differing.is_empty() {
+        return Verdict::Identical;
+    }
+    // The stored record's numeric platform, or for a record written before it
+    // existed, the one derived from its machine facts (docs/reproducibility.md).
+    let (s, r) = (
+        stored.provenance.numeric_platform(),
+        rerun.provenance.numeric_platform(),
+    );
+    if s == r {
+        Verdict::Defect { files: differing }
+    } else {
+        Verdict::OtherPlatform {
+            stored: format!("{} ({})", s.id(), s.differences(&r).join("; ")),
+            rerun: r.id(),
+            diffs,
+        }
+    }
+}
+
+/// Compares the finished jobs of `plan` in the rerun folder `rerun` with those
+/// in `stored`; runs nothing. A planned job that is not stored is listed in
+/// [`Comparison::not_stored`]; a stored one that did not finish in the rerun is
+/// [`Verdict::Failed`] with the reason its scratch folder gives.
+pub fn compare(
+    plan: &Plan,
+    stored: &Layout,
+    rerun: &Layout,
+    tol: &Tolerances,
+) -> anyhow::Result<Comparison> {
+    let mut out = Comparison::default();
+    for job in &plan.jobs {
+        let stored_dir = stored.job_dir(job);
+        if !stored_dir.exists() {
+            out.not_stored.push(job.clone());
+            continue;
+        }
+        let fresh = rerun.job_dir(job);
+        let judged = if fresh.exists() {
+            let rec = JobRecord::read(&fresh)?;
+            Judged {
+                job: job.clone(),
+                verdict: judge(
+                    &stored_dir,
+                    &JobRecord::read(&stored_dir)?,
+                    &fresh,
+                    &rec,
+                    tol,
+                )
+                .with_context(|| {
+                    format!(
+                        "comparing {} with {}",
+                        fresh.display(),
+                        stored_dir.display()
+                    )
+                })?,
+                rerun_wall_time_s: Some(rec.wall_time_s),
+            }
+        } else {
+            let why = Unfinished::of(&rerun.work_dir(job), &rerun.lock_file(job))?;
+            let detail = match &why {
+                Unfinished::Failed(d) | Unfinished::Interrupted(d) => format!(": {d}"),
+                _ => String::new(),
+            };
+            Judged {
+                job: job.clone(),
+                verdict: Verdict::Failed(format!(
+                    "not finished in the rerun ({}{detail}); {} does not exist",
+                    why.kind(),
+                    fresh.display()
+                )),
+                rerun_wall_time_s: None,
+            }
+        };
+        out.judged.push(judged);
+    }
+    Ok(out)
+}
+
+/// Reruns the stored jobs of `plan` (those not stored are skipped) in a
+/// temporary folder, then [`compare`]s them.
 pub fn rerun(
     plan: &Plan,
     stored: &Layout,
     exec: &dyn Executor,
     settings: &Settings,
     tol: &Tolerances,
-) -> anyhow::Result<Vec<(Job, Verdict)>> {
-    let jobs: Vec<Job> = plan
+) -> anyhow::Result<Comparison> {
+    let (jobs, not_stored): (Vec<Job>, Vec<Job>) = plan
         .jobs
         .iter()
-        .filter(|j| stored.job_dir(j).exists())
         .cloned()
-        .collect();
+        .partition(|j| stored.job_dir(j).exists());
     anyhow::ensure!(
         !jobs.is_empty(),
         "none of the {} planned jobs of `{}` is stored in {}; nothing to rerun",
@@ -110,36 +233,25 @@ pub fn rerun(
     );
     let tmp = TempDir::new()?;
     let fresh = Layout::new(&tmp.0.join("results"), Some(&tmp.0.join("scratch")));
-    let report = run_plan(
-        &Plan {
-            spec: plan.spec.clone(),
-            jobs: jobs.clone(),
-        },
-        &fresh,
-        exec,
-        settings,
-    )?;
-    let here = Platform::detect().fingerprint();
-    let mut verdicts = Vec::new();
-    for job in jobs {
-        let verdict = match report.failed.iter().find(|(id, _)| *id == job.id) {
-            Some((_, e)) => Verdict::Failed(e.clone()),
-            None => judge(&stored.job_dir(&job), &fresh.job_dir(&job), &here, tol)?,
-        };
-        verdicts.push((job, verdict));
-    }
-    Ok(verdicts)
+    let stored_plan = Plan {
+        spec: plan.spec.clone(),
+        jobs,
+    };
+    run_plan(&stored_plan, &fresh, exec, settings)?;
+    let mut comparison = compare(&stored_plan, stored, &fresh, tol)?;
+    comparison.not_stored = not_stored;
+    Ok(comparison)
 }
 
-fn judge(stored: &Path, fresh: &Path, here: &str, tol: &Tolerances) -> anyhow::Result<Verdict> {
+/// One job's verdict from its stored and rerun folders and their records.
+fn judge(
+    stored: &Path,
+    stored_rec: &JobRecord,
+    fresh: &Path,
+    fresh_rec: &JobRecord,
+    tol: &Tolerances,
+) -> anyhow::Result<Verdict> {
     let differing = differing_files(stored, fresh)?;
-    if differing.is_empty() {
-        return Ok(Verdict::Identical);
-    }
-    let stored_fp = JobRecord::read(stored)?.provenance.fingerprint;
-    if stored_fp == here {
-        return Ok(Verdict::Defect { files: differing });
-    }
     let mut diffs = Vec::new();
     for name in &differing {
         diffs.extend(metric_diffs(
@@ -149,11 +261,7 @@ fn judge(stored: &Path, fresh: &Path, here: &str, tol: &Tolerances) -> anyhow::R
             tol,
         )?);
     }
-    Ok(Verdict::OtherPlatform {
-        stored: stored_fp,
-        here: here.to_string(),
-        diffs,
-    })
+    Ok(decide(stored_rec, fresh_rec, differing, diffs))
 }
 
 /// Output files (all but job.yaml) that are missing on one side or differ in a byte.
@@ -311,6 +419,8 @@ impl Drop for TempDir {
 
 #[cfg(test)]
 mod tests {
+    use std::sync::atomic::Ordering;
+
     use super::*;
     use crate::harness::executor::fake::Fake;
     use crate::harness::{PlanOptions, Spec};
@@ -349,26 +459,92 @@ mod tests {
         fs::write(&path, lines.join("\n") + "\n").unwrap();
     }
 
+    fn verdicts(c: &Comparison) -> Vec<&Verdict> {
+        c.judged.iter().map(|j| &j.verdict).collect()
+    }
+
+    /// What `make reproduce` does: `skid run` into a folder of its own, then
+    /// `compare` with that folder. Returns the rerun layout and how many jobs ran.
+    fn reproduce_style(dir: &Path, plan: &Plan, settings: &Settings) -> (Layout, usize) {
+        let rerun_layout = Layout::new(&dir.join("rerun/results"), None);
+        let fake = Fake::default();
+        run_plan(plan, &rerun_layout, &fake, settings).unwrap();
+        (rerun_layout, fake.calls.load(Ordering::SeqCst))
+    }
+
     #[test]
-    fn an_untouched_result_reruns_bit_identical() {
+    fn a_just_rerun_folder_is_identical_and_comparing_runs_no_job() {
+        let (d, plan, layout, settings, tol) = setup();
+        let (rerun_layout, calls) = reproduce_style(d.path(), &plan, &settings);
+        assert_eq!(calls, 2, "the rerun runs each of the 2 jobs once");
+        let c = compare(&plan, &layout, &rerun_layout, &tol).unwrap();
+        assert_eq!(verdicts(&c), [&Verdict::Identical, &Verdict::Identical]);
+        assert!(c.not_stored.is_empty() && c.failures() == 0);
+        assert!(c.judged.iter().all(|j| j.rerun_wall_time_s.is_some()));
+    }
+
+    #[test]
+    fn one_changed_byte_of_a_rerun_output_is_a_defect_naming_the_file() {
+        let (d, plan, layout, settings, tol) = setup();
+        let (rerun_layout, _) = reproduce_style(d.path(), &plan, &settings);
+        let params = rerun_layout
+            .job_dir(&plan.jobs[1])
+            .join("params.safetensors");
+        let mut bytes = fs::read(&params).unwrap();
+        bytes[7] ^= 1;
+        fs::write(&params, bytes).unwrap();
+        let c = compare(&plan, &layout, &rerun_layout, &tol).unwrap();
+        assert_eq!(
+            verdicts(&c),
+            [
+                &Verdict::Identical,
+                &Verdict::Defect {
+                    files: vec!["params.safetensors".into()]
+                }
+            ]
+        );
+        assert_eq!(c.failures(), 1);
+    }
+
+    #[test]
+    fn a_job_missing_from_the_rerun_fails_and_one_not_stored_is_listed() {
+        let (d, plan, layout, settings, tol) = setup();
+        let (rerun_layout, _) = reproduce_style(d.path(), &plan, &settings);
+        fs::remove_dir_all(rerun_layout.job_dir(&plan.jobs[0])).unwrap();
+        fs::remove_dir_all(layout.job_dir(&plan.jobs[1])).unwrap();
+        let c = compare(&plan, &layout, &rerun_layout, &tol).unwrap();
+        assert_eq!(c.judged.len(), 1);
+        let Verdict::Failed(why) = &c.judged[0].verdict else {
+            panic!("{:?}", c.judged[0].verdict)
+        };
+        assert!(why.contains("not started"), "{why}");
+        assert_eq!(c.judged[0].rerun_wall_time_s, None);
+        assert_eq!(c.not_stored.len(), 1);
+        assert_eq!(c.not_stored[0].id, plan.jobs[1].id);
+    }
+
+    #[test]
+    fn an_untouched_result_reruns_bit_identical_running_each_job_once() {
         let (_d, plan, layout, settings, tol) = setup();
-        let v = rerun(&plan, &layout, &Fake::default(), &settings, &tol).unwrap();
-        assert_eq!(v.len(), 2);
-        assert!(v.iter().all(|(_, v)| *v == Verdict::Identical));
+        let fake = Fake::default();
+        let c = rerun(&plan, &layout, &fake, &settings, &tol).unwrap();
+        assert_eq!(verdicts(&c), [&Verdict::Identical, &Verdict::Identical]);
+        assert_eq!(fake.calls.load(Ordering::SeqCst), 2);
     }
 
     #[test]
     fn a_difference_on_the_same_platform_is_a_defect_naming_the_file() {
         let (_d, plan, layout, settings, tol) = setup();
         nudge_curve(&layout.job_dir(&plan.jobs[0]));
-        let v = rerun(&plan, &layout, &Fake::default(), &settings, &tol).unwrap();
+        let c = rerun(&plan, &layout, &Fake::default(), &settings, &tol).unwrap();
+        let v = verdicts(&c);
         assert_eq!(
-            v[0].1,
-            Verdict::Defect {
+            v[0],
+            &Verdict::Defect {
                 files: vec!["curve.csv".into()]
             }
         );
-        assert!(!v[0].1.passed() && v[1].1 == Verdict::Identical);
+        assert!(!v[0].passed() && *v[1] == Verdict::Identical);
     }
 
     #[test]
@@ -377,13 +553,18 @@ mod tests {
         let dir = layout.job_dir(&plan.jobs[0]);
         nudge_curve(&dir);
         let mut rec = JobRecord::read(&dir).unwrap();
-        rec.provenance.fingerprint = "0000000000000000".into();
+        let mut numeric = rec.provenance.numeric_platform();
+        numeric.gemm_kernel = "sse".into();
+        rec.provenance.numeric = Some(numeric);
         rec.write(&dir).unwrap();
-        let v = rerun(&plan, &layout, &Fake::default(), &settings, &tol).unwrap();
-        let Verdict::OtherPlatform { stored, diffs, .. } = &v[0].1 else {
-            panic!("{:?}", v[0].1)
+        let c = rerun(&plan, &layout, &Fake::default(), &settings, &tol).unwrap();
+        let Verdict::OtherPlatform { stored, diffs, .. } = verdicts(&c)[0] else {
+            panic!("{:?}", c.judged[0].verdict)
         };
-        assert_eq!(stored, "0000000000000000");
+        assert!(
+            stored.contains("gemm_kernel: \"sse\" vs \"fma\""),
+            "{stored}"
+        );
         assert_eq!(diffs.len(), 1, "{diffs:?}");
         assert_eq!(
             (diffs[0].metric.as_str(), diffs[0].tolerance),
@@ -394,8 +575,52 @@ mod tests {
             default: 0.0,
             metrics: BTreeMap::new(),
         };
-        let v = rerun(&plan, &layout, &Fake::default(), &settings, &strict).unwrap();
-        assert!(!v[0].1.passed());
+        let c = rerun(&plan, &layout, &Fake::default(), &settings, &strict).unwrap();
+        assert!(!c.judged[0].verdict.passed());
+    }
+
+    #[test]
+    fn the_verdict_follows_the_two_numeric_platforms() {
+        let (_d, plan, layout, _, _) = setup();
+        let stored = JobRecord::read(&layout.job_dir(&plan.jobs[0])).unwrap();
+        let mut other = stored.clone();
+        let mut libm = stored.provenance.numeric_platform();
+        libm.libm = "glibc 2.41".into();
+        other.provenance.numeric = Some(libm.clone());
+        // Another machine (CPU model, caches) on the same numeric platform.
+        let mut machine = stored.clone();
+        machine.provenance.cpu_model = "AMD EPYC 7B13".into();
+        machine
+            .provenance
+            .platform
+            .caches
+            .insert("L2".into(), "512K".into());
+        let diff = MetricDiff {
+            metric: "curve.csv:test_ll".into(),
+            max_rel: 0.1,
+            tolerance: 0.5,
+        };
+        let files = vec!["curve.csv".to_string()];
+        assert_eq!(decide(&stored, &other, vec![], vec![]), Verdict::Identical);
+        for same in [&stored, &machine] {
+            assert_eq!(
+                decide(&stored, same, files.clone(), vec![diff.clone()]),
+                Verdict::Defect {
+                    files: files.clone()
+                }
+            );
+        }
+        let v = decide(&stored, &other, files, vec![diff.clone()]);
+        let here = stored.provenance.numeric_platform();
+        assert_eq!(
+            v,
+            Verdict::OtherPlatform {
+                stored: format!("{} (libm: {:?} vs \"glibc 2.41\")", here.id(), here.libm),
+                rerun: libm.id(),
+                diffs: vec![diff]
+            }
+        );
+        assert!(v.passed());
     }
 
     #[test]

@@ -18,12 +18,17 @@ use crate::config::{ConfigError, RunConfig};
 pub use crate::data::PRESETS as DATASETS;
 
 /// Top-level keys of a spec, each with what it takes.
-const TOP_KEYS: [(&str, &str); 8] = [
+const TOP_KEYS: [(&str, &str); 10] = [
     ("description", "free text saying what the experiment shows"),
     ("dataset", "a preset name"),
+    (
+        "method",
+        "`skid` (the default), `velocity-minima` or `ar-hmm` (docs/peers.md)",
+    ),
     ("data", "a mapping of data-set fields to change"),
     ("model", "a mapping of model fields to change"),
     ("train", "a mapping of training fields to change"),
+    ("peers", "a mapping of the peer methods' fields to change"),
     (
         "seeds",
         "a count (`seeds: 10`) or a list of seed indices (`seeds: [0, 3]`)",
@@ -156,7 +161,7 @@ impl Spec {
             .to_full_json();
         let mut set_at = Vec::new();
         let mut base = preset.clone();
-        for section in ["data", "model", "train"] {
+        for section in ["method", "data", "model", "train", "peers"] {
             if let Some((_, node)) = root.get(section) {
                 let merged = merge(&base[section], node, section, &mut set_at)?;
                 base[section] = merged;

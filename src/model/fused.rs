@@ -80,6 +80,49 @@ fn gemm(dst: &mut [f32], acc: bool, a: View, b: View, (m, k, n): (usize, usize, 
     }
 }
 
+/// `a (m × k) · b (k × n)` into a new buffer. gemm does not read its destination
+/// when it does not accumulate, so the buffer is not zero-filled first (a memset
+/// per product, docs/performance.md, change 11); the values are those of
+/// [`gemm`] into a zeroed buffer, bit for bit.
+fn gemm_new(a: View, b: View, (m, k, n): (usize, usize, usize)) -> Vec<f32> {
+    if k == 0 || m == 0 || n == 0 {
+        return vec![0f32; m * n];
+    }
+    assert!(
+        a.p.len() >= m * k && b.p.len() >= k * n,
+        "gemm: operand size"
+    );
+    let mut dst = Vec::<f32>::with_capacity(m * n);
+    // SAFETY: the asserts bound every index the operand strides reach; dst has
+    // capacity for the dense m × n result, which gemm writes in full without reading
+    // it (`read_dst` false, k > 0), through the raw pointer, before `set_len`.
+    unsafe {
+        gemm::gemm(
+            m,
+            n,
+            k,
+            dst.as_mut_ptr(),
+            1,
+            n as isize,
+            false,
+            a.p.as_ptr(),
+            a.cs,
+            a.rs,
+            b.p.as_ptr(),
+            b.cs,
+            b.rs,
+            0.0,
+            1.0,
+            false,
+            false,
+            false,
+            gemm::Parallelism::None,
+        );
+        dst.set_len(m * n);
+    }
+    dst
+}
+
 /// One dense layer `y = act(x W + b [+ z W_skip])`.
 #[derive(Clone, Copy)]
 pub struct Dense<'a> {
@@ -154,38 +197,32 @@ pub fn mlp(x: T2, z: Option<T2>, layers: &[Dense], x_grad: bool) -> T2 {
         z
     });
     let zv = z.as_ref().map(|z| (values(z), z.shape().1));
+    // Each weight is read out of its tensor once, for both passes.
+    let mut saved = Saved::new(layers, &x, z.as_ref());
     // acts[l] is the input of layer l; acts[L] the output.
     let mut acts = vec![values(&x)];
-    for layer in layers {
-        let (k, n) = layer.sizes();
-        let mut y = vec![0f32; m * n];
-        gemm(
-            &mut y,
-            false,
-            plain(&acts[acts.len() - 1], k),
-            plain(&values(layer.w), n),
-            (m, k, n),
-        );
+    for (layer, sl) in layers.iter().zip(&saved.layers) {
+        let (k, n) = sl.sizes;
+        let mut y = gemm_new(plain(&acts[acts.len() - 1], k), plain(&sl.w, n), (m, k, n));
         add_rows(&mut y, &values(layer.b));
-        if let (Some(ws), Some((zv, s))) = (layer.skip, &zv) {
-            gemm(
-                &mut y,
-                true,
-                plain(zv, *s),
-                plain(&values(ws), n),
-                (m, *s, n),
-            );
+        if let (Some((ws, _)), Some((zv, s))) = (&sl.skip, &zv) {
+            gemm(&mut y, true, plain(zv, *s), plain(ws, n), (m, *s, n));
         }
-        if layer.elu {
+        if sl.elu {
             elu_in_place(&mut y);
         }
         acts.push(y);
     }
     let out_cols = layers.last().map_or(x.shape().1, |l| l.sizes().1);
-    let out = x
-        .device()
-        .tensor_from_vec(acts[acts.len() - 1].clone(), (m, out_cols));
-    let saved = Saved::new(layers, &x, z.as_ref(), &out);
+    // The backward pass reads the output only through an ELU's derivative: without
+    // one on the last layer the output moves into the tensor instead of being copied.
+    let last = acts.len() - 1;
+    let out_values = match saved.layers.last() {
+        Some(l) if !l.elu => std::mem::take(&mut acts[last]),
+        _ => acts[last].clone(),
+    };
+    let out = x.device().tensor_from_vec(out_values, (m, out_cols));
+    saved.out = Some(out.clone());
     tape.add_backward_op(move |grads| saved.backward(grads, acts, zv, x_grad));
     out.put_tape(tape)
 }
@@ -200,8 +237,8 @@ struct Saved {
     layers: Vec<SavedLayer>,
     x: Ghost,
     z: Option<Ghost>,
-    out: Ghost,
-    m: usize,
+    /// The output, set once it exists.
+    out: Option<Ghost>,
 }
 
 struct SavedLayer {
@@ -214,7 +251,7 @@ struct SavedLayer {
 }
 
 impl Saved {
-    fn new(layers: &[Dense], x: &C2, z: Option<&C2>, out: &C2) -> Self {
+    fn new(layers: &[Dense], x: &C2, z: Option<&C2>) -> Self {
         let layers = layers
             .iter()
             .map(|l| SavedLayer {
@@ -233,8 +270,7 @@ impl Saved {
             layers,
             x: x.clone(),
             z: z.cloned(),
-            out: out.clone(),
-            m: out.shape().0,
+            out: None,
         }
     }
 
@@ -246,8 +282,12 @@ impl Saved {
         zv: Option<(Vec<f32>, usize)>,
         x_grad: bool,
     ) -> Result<(), dfdx::tensor::CpuError> {
-        let m = self.m;
-        let mut g = take_grad(grads, &self.out)?;
+        let out = self
+            .out
+            .as_ref()
+            .expect("mlp sets its output before the backward pass");
+        let m = out.shape().0;
+        let mut g = take_grad(grads, out)?;
         let mut gz = zv.as_ref().map(|(_, s)| vec![0f32; m * s]);
         for (l, layer) in self.layers.iter().enumerate().rev() {
             let (k, n) = layer.sizes;
@@ -268,9 +308,7 @@ impl Saved {
                 gemm(gz, true, plain(&g, n), trans(ws, n), (m, n, *s));
             }
             if l > 0 || x_grad {
-                let mut gx = vec![0f32; m * k];
-                gemm(&mut gx, false, plain(&g, n), trans(&layer.w, n), (m, n, k));
-                g = gx;
+                g = gemm_new(plain(&g, n), trans(&layer.w, n), (m, n, k));
             }
         }
         if x_grad {
@@ -302,8 +340,7 @@ pub fn rnn_step(xp: &T2, rows: &[usize], h_prev: T2, zd: T2, c: T2, w: &RnnWeigh
     let mut tape = txp.merge(th).merge(tz).merge(tc);
     let (xpv, hv, zv, cv) = (values(&xp), values(&h_prev), values(&zd), values(&c));
     let (wh, wz, wc) = (values(w.w_h), values(w.w_zd), values(w.w_c));
-    let mut pre = vec![0f32; m * hd];
-    gemm(&mut pre, false, plain(&hv, hd), plain(&wh, hd), (m, hd, hd));
+    let mut pre = gemm_new(plain(&hv, hd), plain(&wh, hd), (m, hd, hd));
     for (r, row) in pre.chunks_exact_mut(hd).enumerate() {
         let x = &xpv[rows[r] * hd..(rows[r] + 1) * hd];
         for j in 0..hd {

@@ -561,6 +561,18 @@ pub struct Priors {
     pub vae_sigma: f64,
 }
 
+impl Priors {
+    /// The priors of a training config (Table I).
+    pub fn of(t: &crate::config::TrainConfig) -> Self {
+        Self {
+            p_sigma: t.p_sigma,
+            mu_d: t.mu_d,
+            sigma_d: t.sigma_d,
+            vae_sigma: t.vae_sigma,
+        }
+    }
+}
+
 fn argmax_rows(v: &[f32], s: usize) -> Vec<usize> {
     v.chunks(s)
         .map(|row| {

@@ -431,18 +431,27 @@ impl<F: Float, const D: usize> Accumulator<F> for Held<'_, F, D> {
     const DIM: usize = D;
     #[inline(always)]
     fn select(&mut self, j: usize) {
-        if j == self.j {
-            return;
-        }
-        if self.j != usize::MAX && self.j + 1 == j {
-            // Moving on by one: the new row j is the old row j + 1, still in hand.
+        // One test (j − self.j ∈ {0, 1}), not a short-circuit `||` that would branch on
+        // which of the two it is.
+        if (self.j != usize::MAX) & (j.wrapping_sub(self.j) < 2) {
+            // Staying on the pair (k = 0) or moving on by one (k = 1) alternate
+            // irregularly, about every other step of a wide window, and a branch on
+            // which it is was a third of the step's mispredicted branches (callgrind
+            // --branch-sim, docs/performance.md, change 12). So the new pair is picked
+            // by index from [lo, hi, row j + 1], which has no branch: the old row j is
+            // stored on every step (a plain store, not reloaded while held); moving on,
+            // the new row j is the old row j + 1, still in hand, and row j + 1 comes
+            // from memory, which nothing held shadows. Same additions, same order.
+            let k = j - self.j;
             self.store(self.j, self.lo);
-            self.lo = self.hi;
+            let pair = [self.lo, self.hi, self.row(j + 1)];
+            self.lo = pair[k];
+            self.hi = pair[k + 1];
         } else {
             self.flush();
             self.lo = self.row(j);
+            self.hi = self.row(j + 1);
         }
-        self.hi = self.row(j + 1);
         self.j = j;
     }
 
@@ -594,16 +603,21 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
     }
     let inv_var = (1.0 / (sigma * sigma)) as f32;
     // resid = (tau − tilde-tau) / sigma², kept for the backward pass.
-    let mut resid = vec![0f32; m * row_out];
+    // Filled by `extend`, not zero-filled first (docs/performance.md, change 11).
+    let mut resid = Vec::with_capacity(m * row_out);
     let mut ll = vec![0f32; m];
     for r in 0..m {
         let t = &target[rows[r] * row_out..(rows[r] + 1) * row_out];
         let mut sq = 0f32;
-        for j in 0..row_out {
-            let d = t[j] - canvas[r * row_out + j];
-            sq += d * d;
-            resid[r * row_out + j] = d * inv_var;
-        }
+        resid.extend(
+            t.iter()
+                .zip(&canvas[r * row_out..(r + 1) * row_out])
+                .map(|(&t, &c)| {
+                    let d = t - c;
+                    sq += d * d;
+                    d * inv_var
+                }),
+        );
         ll[r] = -0.5 * sq * inv_var;
     }
     let dev = Cpu::default();

@@ -19,7 +19,7 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use crate::config::RunConfig;
+use crate::config::{Method, RunConfig};
 use crate::data::{self, Batcher, Dataset, Standardizer};
 use crate::evaluation::{self, Metrics};
 use crate::harness::interrupt::{self, Interrupted};
@@ -104,7 +104,7 @@ pub struct Setup {
     pub test: Inputs,
     pub model: Skid,
     /// The velocity scale of p(tau), fitted on the whole training set.
-    vel: VelocityScale,
+    pub vel: VelocityScale,
     /// Index of the current `train.phases` entry (0 without phases).
     pub phase: usize,
 }
@@ -212,13 +212,7 @@ impl Setup {
     }
 
     pub fn priors(&self) -> Priors {
-        let t = &self.cfg.train;
-        Priors {
-            p_sigma: t.p_sigma,
-            mu_d: t.mu_d,
-            sigma_d: t.sigma_d,
-            vae_sigma: t.vae_sigma,
-        }
+        Priors::of(&self.cfg.train)
     }
 
     /// Scores the test model with the parameters in `state`.
@@ -261,9 +255,32 @@ pub fn derive_seed(seed: u64, stream: u64) -> u64 {
 }
 
 /// Trains one run to completion and writes its outputs into `opts.out_dir`.
+///
+/// The one place that dispatches on `method`: SKID trains here, a peer
+/// (`crate::peers`) fits and writes the same output files.
 pub fn train(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
-    pool.install(|| train_single_threaded(cfg, opts))
+    pool.install(|| match cfg.method {
+        Method::Skid => train_single_threaded(cfg, opts),
+        Method::VelocityMinima | Method::ArHmm => run_peer(cfg, opts),
+    })
+}
+
+/// A peer method: fit, segment and evaluate in one go (no checkpoints: a
+/// peer job takes seconds), then the same outputs as a SKID run.
+fn run_peer(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
+    std::fs::create_dir_all(opts.out_dir)
+        .with_context(|| format!("creating output folder {}", opts.out_dir.display()))?;
+    let run = crate::peers::run(cfg)?;
+    outputs::write_peer(opts.out_dir, cfg, &run)?;
+    if let Some(report) = opts.progress {
+        report(Progress {
+            iteration: cfg.train.iterations,
+            total: cfg.train.iterations,
+            test_ll: Some(run.eval.metrics.test_ll),
+        });
+    }
+    Ok(())
 }
 
 /// Where progress is reported from: iterations already done before this phase, and the run's total.

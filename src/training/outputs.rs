@@ -4,7 +4,7 @@
 //! - `curve.csv`: one row per evaluation ([`CurveRow`]);
 //! - `summary.json`: resolved config, provenance, and the `final` and `best`
 //!   (highest test LL) evaluations ([`Summary`]);
-//! - `params.safetensors`: the learned parameters;
+//! - `params.safetensors`: the learned parameters (`params.json` for a peer method);
 //! - `segments.csv`: 8 fixed test trajectories with segmentation, skills and reconstruction;
 //! - `library.csv`: each skill decoded from its one-hot, in data units;
 //! - `conditioning.csv`: the conditioning layer's matrix beside the empirical
@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{best_and_final, Setup, State};
 use crate::config::RunConfig;
+use crate::data::{Dataset, Standardizer};
 use crate::evaluation::{step_labels, true_step_labels, Evaluation};
 
 /// Trajectories shown in `segments.csv`: evenly spaced over the test set, which is
@@ -121,20 +122,60 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 }
 
 pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) -> Result<()> {
-    let (best, last) = best_and_final(&state.curve).context("the run has no evaluation")?;
+    write_run(
+        dir,
+        &setup.cfg,
+        (&setup.data, &setup.stdz),
+        &state.curve,
+        ("params.safetensors", &state.test_params().to_safetensors()),
+        state.restarts.clone(),
+        eval,
+    )
+}
+
+/// The outputs of a run of a peer method (`crate::peers`): the same files as
+/// SKID's, with the peer's fitted parameters in `params.json` and a curve of
+/// one row (docs/peers.md, "Outputs").
+pub fn write_peer(dir: &Path, cfg: &RunConfig, run: &crate::peers::PeerRun) -> Result<()> {
+    let m = &run.eval.metrics;
+    // One row: the training LL as a window of one, no KL terms, no temperature.
+    let row = CurveRow::new(run.iterations, &[run.train_ll, 0.0, 0.0, 1.0], 0.0, m);
+    let params = serde_json::to_string_pretty(&run.params)?;
+    write_run(
+        dir,
+        cfg,
+        (&run.data, &run.stdz),
+        &[row],
+        ("params.json", params.as_bytes()),
+        Some(super::RestartRecord {
+            scores: run.restart_scores.clone(),
+            chosen: run.chosen,
+        }),
+        &run.eval,
+    )
+}
+
+/// Every output file of a run; `params` is (file name, bytes).
+fn write_run(
+    dir: &Path,
+    cfg: &RunConfig,
+    data: (&Dataset, &Standardizer),
+    curve: &[CurveRow],
+    params: (&str, &[u8]),
+    restarts: Option<super::RestartRecord>,
+    eval: &Evaluation,
+) -> Result<()> {
+    let (best, last) = best_and_final(curve).context("the run has no evaluation")?;
     let summary = Summary {
-        config: setup.cfg.clone(),
+        config: cfg.clone(),
         provenance: Provenance::collect(),
         last: last.into(),
         best: best.into(),
-        restarts: state.restarts.clone(),
+        restarts,
     };
-    write_atomic(&dir.join("curve.csv"), curve_csv(&state.curve).as_bytes())?;
-    write_atomic(
-        &dir.join("params.safetensors"),
-        &state.test_params().to_safetensors(),
-    )?;
-    write_snapshot(dir, setup, eval)?;
+    write_atomic(&dir.join("curve.csv"), curve_csv(curve).as_bytes())?;
+    write_atomic(&dir.join(params.0), params.1)?;
+    write_snapshot(dir, data, eval)?;
     // summary.json last: its presence marks a complete run.
     write_atomic(
         &dir.join("summary.json"),
@@ -143,14 +184,14 @@ pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) ->
 }
 
 /// The test model's segmentations, library and conditioning.
-fn write_snapshot(dir: &Path, setup: &Setup, eval: &Evaluation) -> Result<()> {
+fn write_snapshot(dir: &Path, data: (&Dataset, &Standardizer), eval: &Evaluation) -> Result<()> {
     write_atomic(
         &dir.join("segments.csv"),
-        segments_csv(setup, eval).as_bytes(),
+        segments_csv(data, eval).as_bytes(),
     )?;
     write_atomic(
         &dir.join("library.csv"),
-        library_csv(setup, eval).as_bytes(),
+        library_csv(data.0, eval).as_bytes(),
     )?;
     write_atomic(
         &dir.join("conditioning.csv"),
@@ -163,7 +204,7 @@ fn write_snapshot(dir: &Path, setup: &Setup, eval: &Evaluation) -> Result<()> {
 pub fn write_phase(dir: &Path, phase: usize, setup: &Setup, eval: &Evaluation) -> Result<()> {
     let sub = dir.join(format!("phase-{}", phase + 1));
     std::fs::create_dir_all(&sub).with_context(|| format!("creating {}", sub.display()))?;
-    write_snapshot(&sub, setup, eval)
+    write_snapshot(&sub, (&setup.data, &setup.stdz), eval)
 }
 
 fn opt<T: std::fmt::Display>(v: &Option<T>) -> String {
@@ -200,8 +241,8 @@ pub fn curve_csv(curve: &[CurveRow]) -> String {
 }
 
 /// Long format: one row per (trajectory, step, dimension), data units.
-fn segments_csv(setup: &Setup, eval: &Evaluation) -> String {
-    let (steps, dim) = (setup.data.steps, setup.data.dim);
+fn segments_csv((data, stdz): (&Dataset, &Standardizer), eval: &Evaluation) -> String {
+    let (steps, dim) = (data.steps, data.dim);
     let mut s = String::from(
         "trajectory,test_index,step,dim,value,reconstruction,segment,skill,true_skill\n",
     );
@@ -209,8 +250,8 @@ fn segments_csv(setup: &Setup, eval: &Evaluation) -> String {
     for i in 0..SHOWN_TRAJECTORIES.min(n) {
         let idx = i * n / SHOWN_TRAJECTORIES.min(n);
         let seg = &eval.segmentations[idx];
-        let raw = &setup.data.test[idx];
-        let recon = setup.stdz.invert(&seg.canvas);
+        let raw = &data.test[idx];
+        let recon = stdz.invert(&seg.canvas);
         let labels = step_labels(seg, steps);
         let truth = raw.truth.as_ref().map(|g| true_step_labels(g, steps));
         let scale = (steps - 1) as f32;
@@ -235,8 +276,8 @@ fn segments_csv(setup: &Setup, eval: &Evaluation) -> String {
     s
 }
 
-fn library_csv(setup: &Setup, eval: &Evaluation) -> String {
-    let dim = setup.data.dim;
+fn library_csv(data: &Dataset, eval: &Evaluation) -> String {
+    let dim = data.dim;
     let mut s = String::from("skill,step,dim,value\n");
     for (k, skill) in eval.library.iter().enumerate() {
         for (j, point) in skill.chunks(dim).enumerate() {

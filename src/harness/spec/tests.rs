@@ -38,7 +38,7 @@ pub(crate) const MALFORMED: &[(&str, &str, &str, &str)] = &[
     ("empty sweep axis", "dataset: synthetic-1d\nseeds: 3\nsweep:\n  model.skills: []\n", "bad.yaml:4:17: `sweep.model.skills`", "an empty list sweeps nothing"),
     ("sweep axis not a list", "dataset: synthetic-1d\nseeds: 3\nsweep:\n  model.skills: 4\n", "bad.yaml:4:17: `sweep.model.skills`", "expected a list of values, found an integer"),
     ("sweep over an unknown path", "dataset: synthetic-1d\nseeds: 3\nsweep:\n  model.skils: [4, 6]\n", "bad.yaml:4:3: `sweep.model.skils`", "unknown key `skils`; `model` has"),
-    ("sweep over an unknown section", "dataset: synthetic-1d\nseeds: 3\nsweep:\n  optim.lr: [1]\n", "bad.yaml:4:3: `sweep.optim.lr`", "a path starts with `data`, `model`, `train`"),
+    ("sweep over an unknown section", "dataset: synthetic-1d\nseeds: 3\nsweep:\n  optim.lr: [1]\n", "bad.yaml:4:3: `sweep.optim.lr`", "a path starts with `data`, `method`, `model`, `peers`, `train`"),
     ("sweep over the run seed", "dataset: synthetic-1d\nseeds: 3\nsweep:\n  train.seed: [1, 2]\n", "bad.yaml:4:3: `sweep.train.seed`", "run seeds come from `seeds`"),
     ("repeated sweep value", "dataset: synthetic-1d\nseeds: 3\nsweep:\n  model.skills: [4, 6, 4]\n", "bad.yaml:4:24: `sweep.model.skills`", "the value 4 is listed twice"),
     ("overlapping sweeps", "dataset: synthetic-1d\nseeds: 3\nsweep:\n  train.c_d: [{end: 2}]\n  train.c_d.end: [1, 3]\n", "bad.yaml:5:3: `sweep.train.c_d.end`", "overlaps the sweep over `train.c_d`"),
@@ -57,6 +57,8 @@ pub(crate) const MALFORMED: &[(&str, &str, &str, &str)] = &[
     ("empty file", "", "bad.yaml:1:1: `(spec)`", "found null"),
     ("non-finite float", "dataset: synthetic-1d\nseeds: 3\ntrain: {lr: .inf}\n", "bad.yaml:3:13: `(yaml)`", "non-finite float `.inf` rejected"),
     ("unknown conditioning", "dataset: synthetic-1d\nseeds: 3\nmodel:\n  conditioning: priors\n", "bad.yaml:4:17: `model.conditioning`", "unknown variant `priors`, expected one of `encoder`, `encoder-and-prior`, `prior`"),
+    ("unknown method", "dataset: synthetic-1d\nseeds: 3\nmethod: hmm\n", "bad.yaml:3:9: `method`", "unknown variant `hmm`, expected one of `skid`, `velocity-minima`, `ar-hmm`"),
+    ("peer parameter out of range", "dataset: synthetic-1d\nseeds: 3\nmethod: ar-hmm\npeers:\n  ar_hmm: {restarts: 0}\n", "bad.yaml:5:22: `peers.ar_hmm.restarts`", "0 is not allowed: must be >= 1"),
 ];
 
 #[test]
