@@ -9,7 +9,9 @@
 //! - `stream`: the windowing rule for recordings longer than one demonstration;
 //! - `score`: metrics against ground truth in the file's samples;
 //! - `compose`: skills chained into one path;
-//! - `library`: the library as a table.
+//! - `library`: the library as a table;
+//! - `whole`: whole recordings of a run trained on their cuts, scored as the
+//!   HMM segmentation literature does (issue 18).
 //!
 //! The rules and their failure modes are in docs/apply.md.
 
@@ -22,6 +24,7 @@ pub mod scales;
 pub mod score;
 pub mod segment;
 pub mod stream;
+pub mod whole;
 
 pub use load::{ApplyError, TrainedRun};
 

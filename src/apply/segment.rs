@@ -8,8 +8,44 @@
 use super::stream::{keep, next_window, speed_profile, Window};
 use super::TrainedRun;
 use crate::data::resample::{resample, Recording};
-use crate::data::Trajectory;
+use crate::data::{Standardizer, Trajectory};
 use crate::evaluation::Segmentation;
+
+/// What cuts windows of T steps into skills: SKID's test model
+/// ([`TrainedRun`]) or a classical peer (`crate::peers::PeerSegmenter`), so
+/// both stream long recordings by the same rule and are scored alike.
+pub trait Segmenter: Sync {
+    /// T: every window is resampled to this many steps.
+    fn steps(&self) -> usize;
+    fn dim(&self) -> usize;
+    /// The training data's standardisation (windows are segmented in its units).
+    fn stdz(&self) -> &Standardizer;
+    /// p_sigma of Eq. (1), for each segment's reconstruction log-likelihood.
+    fn p_sigma(&self) -> f64;
+    /// Each window's standardised values (T × D, concatenated over windows)
+    /// and its segmentation (canvas in standardised units).
+    fn segment_windows(&self, windows: &[Trajectory]) -> (Vec<f32>, Vec<Segmentation>);
+}
+
+impl Segmenter for TrainedRun {
+    fn steps(&self) -> usize {
+        TrainedRun::steps(self)
+    }
+    fn dim(&self) -> usize {
+        TrainedRun::dim(self)
+    }
+    fn stdz(&self) -> &Standardizer {
+        &self.stdz
+    }
+    fn p_sigma(&self) -> f64 {
+        self.cfg.train.p_sigma
+    }
+    fn segment_windows(&self, windows: &[Trajectory]) -> (Vec<f32>, Vec<Segmentation>) {
+        let inputs = self.inputs(windows);
+        let segs = self.segment_inputs(&inputs);
+        (inputs.x, segs)
+    }
+}
 
 /// One segment in the file's time units.
 #[derive(Clone, Debug, PartialEq)]
@@ -65,12 +101,12 @@ const SPEED_SMOOTHING: usize = 5;
 
 /// Segments every recording, windows `window` long in its time units (a
 /// recording up to 1.5 windows long is one window).
-pub fn segment_recordings(run: &TrainedRun, recs: &[Recording], window: f64) -> Vec<Segmented> {
+pub fn segment_recordings(run: &dyn Segmenter, recs: &[Recording], window: f64) -> Vec<Segmented> {
     let mut streams: Vec<Stream> = recs
         .iter()
         .map(|rec| Stream {
             rec,
-            speed: speed_profile(&rec.values, rec.dim, &run.stdz.std, SPEED_SMOOTHING),
+            speed: speed_profile(&rec.values, rec.dim, &run.stdz().std, SPEED_SMOOTHING),
             t0: rec.times[0],
             done: false,
             segments: Vec::new(),
@@ -94,11 +130,10 @@ pub fn segment_recordings(run: &TrainedRun, recs: &[Recording], window: f64) -> 
             .zip(&windows)
             .map(|(&i, w)| window_trajectory(streams[i].rec, w, run.steps()))
             .collect();
-        let inputs = run.inputs(&trajs);
-        let segs = run.segment_inputs(&inputs);
+        let (x_all, segs) = run.segment_windows(&trajs);
         let row = run.steps() * run.dim();
         for (k, (&i, w)) in open.iter().zip(&windows).enumerate() {
-            let x = &inputs.x[k * row..(k + 1) * row];
+            let x = &x_all[k * row..(k + 1) * row];
             advance(run, &mut streams[i], w, &segs[k], x);
         }
     }
@@ -129,7 +164,7 @@ fn window_trajectory(rec: &Recording, w: &Window, steps: usize) -> Trajectory {
 }
 
 /// Keeps a window's segments by the streaming rule and moves the stream on.
-fn advance(run: &TrainedRun, s: &mut Stream, w: &Window, seg: &Segmentation, x: &[f32]) {
+fn advance(run: &dyn Segmenter, s: &mut Stream, w: &Window, seg: &Segmentation, x: &[f32]) {
     let span = w.t1 - w.t0;
     let ends: Vec<f64> = seg
         .segments
@@ -158,15 +193,15 @@ fn advance(run: &TrainedRun, s: &mut Stream, w: &Window, seg: &Segmentation, x: 
     if let Some(last) = s.segments.last_mut() {
         last.end = stop;
     }
-    s.canvases.push((*w, run.stdz.invert(&seg.canvas)));
+    s.canvases.push((*w, run.stdz().invert(&seg.canvas)));
     s.t0 = stop;
     s.done = next.is_none();
 }
 
 /// Σ over the steps in [a, b) of log N(x | x̃, p_sigma²), constants included.
-fn segment_log_lik(run: &TrainedRun, x: &[f32], canvas: &[f32], a: f32, b: f32) -> f64 {
+fn segment_log_lik(run: &dyn Segmenter, x: &[f32], canvas: &[f32], a: f32, b: f32) -> f64 {
     let (steps, dim) = (run.steps(), run.dim());
-    let sigma = run.cfg.train.p_sigma;
+    let sigma = run.p_sigma();
     let constant = dim as f64 * (sigma.ln() + 0.5 * (2.0 * std::f64::consts::PI).ln());
     let scale = (steps - 1) as f32;
     (0..steps)
@@ -181,7 +216,7 @@ fn segment_log_lik(run: &TrainedRun, x: &[f32], canvas: &[f32], a: f32, b: f32) 
 }
 
 /// Per-sample labels and reconstructions of a finished stream.
-fn finish(run: &TrainedRun, s: Stream) -> Segmented {
+fn finish(run: &dyn Segmenter, s: Stream) -> Segmented {
     let (steps, dim) = (run.steps(), run.dim());
     let mut sample_segment = Vec::with_capacity(s.rec.times.len());
     let mut reconstruction = Vec::with_capacity(s.rec.values.len());

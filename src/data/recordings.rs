@@ -481,6 +481,29 @@ const CUT_TEST: u64 = 35;
 
 /// The data set of a CSV file: demonstrations split by the data seed, cut when the
 /// config asks, resampled to T steps and augmented when the config asks.
+/// The recordings a run trained on cuts of is scored on whole (issue 18,
+/// `crate::apply::whole`): the test recordings, or every recording when
+/// `test_fraction` is 0 (the test cuts then come from the training
+/// recordings, as the HMM segmentation literature fits and scores the same
+/// sequences). None without cuts or without ground truth in every recording.
+pub fn whole_recordings(
+    cfg: &DataConfig,
+    csv: &CsvConfig,
+) -> Result<Option<Vec<Recording>>, CsvError> {
+    if csv.cuts.is_none() {
+        return Ok(None);
+    }
+    let loaded = load_csv(Path::new(&csv.path))?;
+    let (train_idx, test_idx) = split(loaded.len(), csv.test_fraction, cfg.seed);
+    let idx = if test_idx.is_empty() {
+        train_idx
+    } else {
+        test_idx
+    };
+    let recs: Vec<Recording> = idx.iter().map(|&i| loaded[i].recording.clone()).collect();
+    Ok(recs.iter().all(|r| r.truth.is_some()).then_some(recs))
+}
+
 pub fn generate_csv(cfg: &DataConfig, csv: &CsvConfig) -> Result<Dataset, CsvError> {
     let loaded = load_csv(Path::new(&csv.path))?;
     let needed = if csv.test_fraction > 0.0 { 2 } else { 1 };

@@ -16,7 +16,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::kmeans::{kmeans, nearest};
-use super::{resample_cut, Cut, Fit, Series};
+use super::{resample_cut, Cut, CutFn, Fit, Series};
 use crate::config::ArHmmConfig;
 
 /// Added to every covariance's diagonal (standardised units²): keeps a state
@@ -567,9 +567,11 @@ pub fn fit(series: &Series, skills: usize, sub_steps: usize, cfg: &ArHmmConfig, 
         }
     }
     let (model, _, iterations, chosen) = best.expect("at least one restart");
-    let label = |x: &Vec<f64>| cuts_of(&step_labels(&model.viterbi(x), cfg.min_segment));
-    let train_cuts: Vec<Vec<Cut>> = series.train.iter().map(label).collect();
-    let test_cuts: Vec<Vec<Cut>> = series.test.iter().map(label).collect();
+    let (viterbi_model, min_segment) = (model.clone(), cfg.min_segment);
+    let label: CutFn =
+        Box::new(move |x: &[f64]| cuts_of(&step_labels(&viterbi_model.viterbi(x), min_segment)));
+    let train_cuts: Vec<Vec<Cut>> = series.train.iter().map(|x| label(x)).collect();
+    let test_cuts: Vec<Vec<Cut>> = series.test.iter().map(|x| label(x)).collect();
     let mut sums = vec![vec![0.0; sub_steps * dim]; skills];
     let mut counts = vec![0usize; skills];
     for (x, cuts) in series.train.iter().zip(&train_cuts) {
@@ -604,6 +606,7 @@ pub fn fit(series: &Series, skills: usize, sub_steps: usize, cfg: &ArHmmConfig, 
         "model": model,
     });
     Fit {
+        cut: label,
         train_cuts,
         test_cuts,
         library,

@@ -18,6 +18,7 @@ pub use kmeans::{kmeans, nearest, KMeans};
 
 use thiserror::Error;
 
+use crate::apply::segment::Segmenter;
 use crate::config::{ConfigError, Method, RunConfig};
 use crate::data::{self, DataError, Dataset, Standardizer};
 use crate::evaluation::{self, Evaluation, Segmentation};
@@ -71,8 +72,14 @@ pub struct Series {
     pub test: Vec<Vec<f64>>,
 }
 
+/// A fitted peer's segmentation of one standardised trajectory (T × D values).
+pub type CutFn = Box<dyn Fn(&[f64]) -> Vec<Cut> + Send + Sync>;
+
 /// What a peer method produces, in standardised units.
 pub struct Fit {
+    /// Segments and labels any trajectory of T steps (test trajectories and
+    /// the windows of whole recordings, `crate::apply::whole`).
+    pub cut: CutFn,
     /// Segments of the fit trajectories and of every test trajectory.
     pub train_cuts: Vec<Vec<Cut>>,
     pub test_cuts: Vec<Vec<Cut>>,
@@ -100,6 +107,51 @@ pub struct PeerRun {
     pub params: serde_json::Value,
     pub restart_scores: Vec<f64>,
     pub chosen: usize,
+    /// The fitted peer, for recordings of any length (`crate::apply::segment`).
+    pub segmenter: PeerSegmenter,
+}
+
+/// A fitted peer as a [`Segmenter`]: windows in standardised units, cut by
+/// the peer, reconstructed from its library.
+pub struct PeerSegmenter {
+    steps: usize,
+    dim: usize,
+    stdz: Standardizer,
+    p_sigma: f64,
+    library: Vec<Vec<f64>>,
+    cut: CutFn,
+}
+
+impl Segmenter for PeerSegmenter {
+    fn steps(&self) -> usize {
+        self.steps
+    }
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn stdz(&self) -> &Standardizer {
+        &self.stdz
+    }
+    fn p_sigma(&self) -> f64 {
+        self.p_sigma
+    }
+    fn segment_windows(&self, windows: &[data::Trajectory]) -> (Vec<f32>, Vec<Segmentation>) {
+        let xs: Vec<Vec<f64>> = windows
+            .iter()
+            .map(|t| standardised(&self.stdz, t))
+            .collect();
+        let cuts: Vec<Vec<Cut>> = xs.iter().map(|x| (self.cut)(x)).collect();
+        let segs = segmentations(&cuts, &self.library, self.steps, self.dim);
+        (xs.iter().flatten().map(|&v| v as f32).collect(), segs)
+    }
+}
+
+/// A trajectory in the standardised units a peer works in.
+fn standardised(stdz: &Standardizer, t: &data::Trajectory) -> Vec<f64> {
+    stdz.apply(&t.values)
+        .iter()
+        .map(|&v| f64::from(v))
+        .collect()
 }
 
 /// Runs the peer `cfg.method` on `cfg.data`: fits on a spread of training
@@ -113,19 +165,13 @@ pub fn run(cfg: &RunConfig) -> Result<PeerRun, PeerError> {
         Method::VelocityMinima => cfg.peers.velocity_minima.fit_trajectories,
         Method::ArHmm => cfg.peers.ar_hmm.fit_trajectories,
     };
-    let standardised = |t: &data::Trajectory| -> Vec<f64> {
-        stdz.apply(&t.values)
-            .iter()
-            .map(|&v| f64::from(v))
-            .collect()
-    };
     let series = Series {
         steps: data.steps,
         dim: data.dim,
         train: spread(data.train.len(), fit_count)
-            .map(|i| standardised(&data.train[i]))
+            .map(|i| standardised(&stdz, &data.train[i]))
             .collect(),
-        test: data.test.iter().map(standardised).collect(),
+        test: data.test.iter().map(|t| standardised(&stdz, t)).collect(),
     };
     let (m, seed) = (&cfg.model, cfg.train.seed);
     let fit = match cfg.method {
@@ -141,7 +187,7 @@ pub fn run(cfg: &RunConfig) -> Result<PeerRun, PeerError> {
     };
     let p_sigma = cfg.train.p_sigma;
     let train_ll = reconstruction_ll(&series.train, &fit.train_cuts, &fit, &series, p_sigma);
-    let segmentations = segmentations(&series.test, &fit.test_cuts, &fit, &series);
+    let segmentations = segmentations(&fit.test_cuts, &fit.library, series.steps, series.dim);
     let row = series.steps * series.dim;
     let x: Vec<f32> = series.test.iter().flatten().map(|&v| v as f32).collect();
     let test_ll = evaluation::mean_reconstruction_log_lik(&segmentations, &x, row, p_sigma);
@@ -160,10 +206,19 @@ pub fn run(cfg: &RunConfig) -> Result<PeerRun, PeerError> {
     );
     let mut params = fit.params;
     params["standardizer"] = serde_json::json!({ "mean": stdz.mean, "std": stdz.std });
+    let segmenter = PeerSegmenter {
+        steps: series.steps,
+        dim: series.dim,
+        stdz: stdz.clone(),
+        p_sigma,
+        library: fit.library,
+        cut: fit.cut,
+    };
     Ok(PeerRun {
         data,
         stdz,
         eval,
+        segmenter,
         train_ll,
         iterations: fit.iterations,
         params,
@@ -213,15 +268,19 @@ fn stretch(skill: &[f64], dim: usize, cut: &Cut) -> Vec<f64> {
 
 /// Each trajectory's [`Segmentation`]: windows as fractions of the trajectory
 /// (the form of SKID's segments) and the reconstruction from the library.
-fn segmentations(xs: &[Vec<f64>], cuts: &[Vec<Cut>], fit: &Fit, s: &Series) -> Vec<Segmentation> {
-    let scale = (s.steps - 1) as f32;
-    xs.iter()
-        .zip(cuts)
-        .map(|(_, cuts)| {
-            let mut canvas = vec![0.0f32; s.steps * s.dim];
+fn segmentations(
+    cuts: &[Vec<Cut>],
+    library: &[Vec<f64>],
+    steps: usize,
+    dim: usize,
+) -> Vec<Segmentation> {
+    let scale = (steps - 1) as f32;
+    cuts.iter()
+        .map(|cuts| {
+            let mut canvas = vec![0.0f32; steps * dim];
             for c in cuts {
-                let part = stretch(&fit.library[c.label], s.dim, c);
-                canvas[c.start * s.dim..(c.end + 1) * s.dim]
+                let part = stretch(&library[c.label], dim, c);
+                canvas[c.start * dim..(c.end + 1) * dim]
                     .iter_mut()
                     .zip(part)
                     .for_each(|(v, p)| *v = p as f32);
@@ -239,7 +298,7 @@ fn segmentations(xs: &[Vec<f64>], cuts: &[Vec<Cut>], fit: &Fit, s: &Series) -> V
 
 /// Mean reconstruction log-likelihood of `xs` (as SKID's test log-likelihood).
 fn reconstruction_ll(xs: &[Vec<f64>], cuts: &[Vec<Cut>], fit: &Fit, s: &Series, sigma: f64) -> f64 {
-    let segs = segmentations(xs, cuts, fit, s);
+    let segs = segmentations(cuts, &fit.library, s.steps, s.dim);
     let x: Vec<f32> = xs.iter().flatten().map(|&v| v as f32).collect();
     evaluation::mean_reconstruction_log_lik(&segs, &x, s.steps * s.dim, sigma)
 }

@@ -5,7 +5,7 @@
 //! defaults: docs/peers.md, "Velocity minima".
 
 use super::kmeans::{kmeans, nearest};
-use super::{resample_cut, transition_matrix, Cut, Fit, Series};
+use super::{resample_cut, transition_matrix, Cut, CutFn, Fit, Series};
 use crate::config::VelocityMinimaConfig;
 
 /// Velocity at every step of a trajectory (T × D values): the central
@@ -162,19 +162,18 @@ pub fn fit(
                 .collect()
         })
         .collect();
-    let test_cuts = series
-        .test
-        .iter()
-        .map(|x| {
-            cut(x)
-                .into_iter()
-                .map(|c| Cut {
-                    label: nearest(&km.centroids, &resample_cut(x, dim, &c, sub_steps)).0,
-                    ..c
-                })
-                .collect()
-        })
-        .collect();
+    let (centroids, cfg_owned) = (km.centroids.clone(), cfg.clone());
+    let label_cuts: CutFn = Box::new(move |x: &[f64]| {
+        let steps = x.len() / dim;
+        Cut::from_boundaries(&boundaries(x, dim, &cfg_owned), steps)
+            .into_iter()
+            .map(|c| Cut {
+                label: nearest(&centroids, &resample_cut(x, dim, &c, sub_steps)).0,
+                ..c
+            })
+            .collect()
+    });
+    let test_cuts = series.test.iter().map(|x| label_cuts(x)).collect();
     let conditioning = transition_matrix(&train_cuts, skills);
     let params = serde_json::json!({
         "method": "velocity-minima",
@@ -184,6 +183,7 @@ pub fn fit(
         "segments_clustered": points.len(),
     });
     Fit {
+        cut: label_cuts,
         train_cuts,
         test_cuts,
         library: km.centroids,

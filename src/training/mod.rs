@@ -261,7 +261,13 @@ pub fn derive_seed(seed: u64, stream: u64) -> u64 {
 pub fn train(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     pool.install(|| match cfg.method {
-        Method::Skid => train_single_threaded(cfg, opts),
+        Method::Skid => {
+            train_single_threaded(cfg, opts)?;
+            match crate::apply::whole::score_run(opts.out_dir)? {
+                Some(scores) => outputs::add_whole(opts.out_dir, scores),
+                None => Ok(()),
+            }
+        }
         Method::VelocityMinima | Method::ArHmm => run_peer(cfg, opts),
     })
 }
@@ -273,6 +279,16 @@ fn run_peer(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
         .with_context(|| format!("creating output folder {}", opts.out_dir.display()))?;
     let run = crate::peers::run(cfg)?;
     outputs::write_peer(opts.out_dir, cfg, &run)?;
+    if let Some(recs) = crate::apply::whole::recordings_of(cfg)? {
+        let scores = crate::apply::whole::score_recordings(
+            &run.segmenter,
+            &run.data,
+            cfg.model.skills,
+            &recs,
+            opts.out_dir,
+        )?;
+        outputs::add_whole(opts.out_dir, scores)?;
+    }
     if let Some(report) = opts.progress {
         report(Progress {
             iteration: cfg.train.iterations,

@@ -88,6 +88,21 @@ pub struct Summary {
     /// With `train.restarts`: each candidate's score and the one kept.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub restarts: Option<super::RestartRecord>,
+    /// Trained on cuts of recordings with ground truth: the scores of the
+    /// whole recordings, segmented by streaming (`crate::apply::whole`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub whole: Option<crate::apply::score::Scores>,
+}
+
+/// Adds the whole-recording scores to the `summary.json` of `dir`.
+pub fn add_whole(dir: &Path, scores: crate::apply::score::Scores) -> Result<()> {
+    let path = dir.join("summary.json");
+    let text =
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    let mut summary: Summary =
+        serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+    summary.whole = Some(scores);
+    write_atomic(&path, serde_json::to_string_pretty(&summary)?.as_bytes())
 }
 
 /// Where a result came from: the compact part of [`crate::provenance::Provenance`]
@@ -172,6 +187,7 @@ fn write_run(
         last: last.into(),
         best: best.into(),
         restarts,
+        whole: None,
     };
     write_atomic(&dir.join("curve.csv"), curve_csv(curve).as_bytes())?;
     write_atomic(&dir.join(params.0), params.1)?;
