@@ -260,6 +260,60 @@ fn refused(args: &[&str], needle: &str, out: &Path) {
     assert!(!out.exists(), "{args:?} wrote {}", out.display());
 }
 
+/// Issue 18: a SKID run trained on cuts of recordings with ground truth scores
+/// the whole recordings when it finishes (`summary.json` `whole`, `whole/`),
+/// and `skid segment` on the same file says exactly the same.
+#[test]
+fn a_run_trained_on_cuts_scores_the_whole_recordings_as_skid_segment_does() {
+    let tmp = tempfile::tempdir().unwrap();
+    let printed = ok(&["train", "--dataset", "mocap6", "--print-config"]);
+    let mut cfg: serde_json::Value = serde_json::from_str(&printed).unwrap();
+    let source = &mut cfg["data"]["source"];
+    source["path"] = data("take").into();
+    source["train_trajectories"] = 120.into();
+    source["cuts"] =
+        serde_json::json!({"count": 60, "test_count": 20, "length": [4.0, 8.0], "unit": "time"});
+    let cfg_path = tmp.path().join("cfg.json");
+    std::fs::write(&cfg_path, cfg.to_string()).unwrap();
+    let run = tmp.path().join("run");
+    ok(&[
+        "train",
+        "--config",
+        cfg_path.to_str().unwrap(),
+        "--iterations",
+        "20",
+        "--eval-every",
+        "10",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    // metrics.json also names each skill's match from 1 (`matched_true_skill`).
+    let read = |p: PathBuf| -> serde_json::Value {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
+        v.as_object_mut().unwrap().remove("matched_true_skill");
+        v
+    };
+    let summary = read(run.join("summary.json"));
+    assert_eq!(summary["whole"], read(run.join("whole/metrics.json")));
+    assert_eq!(summary["whole"]["segments_true"], 30);
+    let seg = tmp.path().join("seg");
+    ok(&[
+        "segment",
+        "--run",
+        run.to_str().unwrap(),
+        "--data-csv",
+        &data("take"),
+        "--out",
+        seg.to_str().unwrap(),
+    ]);
+    assert_eq!(summary["whole"], read(seg.join("metrics.json")));
+    assert_eq!(
+        std::fs::read_to_string(run.join("whole/labels.csv")).unwrap(),
+        std::fs::read_to_string(seg.join("labels.csv")).unwrap()
+    );
+}
+
 #[test]
 fn bad_input_is_refused_before_anything_is_written() {
     let tmp = tempfile::tempdir().unwrap();

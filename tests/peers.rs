@@ -74,3 +74,58 @@ fn a_velocity_minima_spec_runs_and_its_runs_table_has_skids_columns() {
         assert!((0.0..=1.0).contains(&f1), "{f1}");
     }
 }
+
+/// Issue 18: a run trained on cuts of recordings with ground truth is scored on
+/// the whole recordings, streamed (`skid::apply::whole`), as mocap6 is: here the
+/// two long takes of the teaching stand-in, 15 reaches each between rests.
+#[test]
+fn peers_trained_on_cuts_are_scored_on_the_whole_recordings() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("takes.yaml");
+    fs::write(
+        &spec,
+        "dataset: mocap6\nseeds: 1\nmethod: velocity-minima\n\
+         data:\n  source:\n    path: experiments/data/teaching-2d-standin-take.csv\n    \
+         train_trajectories: 120\n    \
+         cuts: {count: 60, test_count: 20, length: [4, 8], unit: time}\n",
+    )
+    .unwrap();
+    let results = dir.path().join("results");
+    let spec = spec.to_str().unwrap();
+    skid(&["run", spec], &results);
+    skid(&["collect", spec], &results);
+    skid(&["verify"], &results);
+    let runs = header(&results.join("takes/runs.csv"));
+    for col in [
+        "whole.label_accuracy",
+        "whole.boundary_f1",
+        "whole.segments_found",
+    ] {
+        assert!(runs.split(',').any(|c| c == col), "{col} not in {runs}");
+    }
+    let job = fs::read_dir(results.join("takes"))
+        .unwrap()
+        .flatten()
+        .find(|e| e.path().is_dir())
+        .unwrap()
+        .path();
+    let mut metrics: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(job.join("whole/metrics.json")).unwrap()).unwrap();
+    // Each skill's match from 1, for people; the summary keeps `mapping` only.
+    metrics
+        .as_object_mut()
+        .unwrap()
+        .remove("matched_true_skill");
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(job.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["whole"], metrics);
+    // Every sample of both takes labelled, every true segment counted.
+    let labels = fs::read_to_string(job.join("whole/labels.csv")).unwrap();
+    assert_eq!(labels.lines().count() - 1, 3447);
+    assert_eq!(metrics["samples"], 3447);
+    assert_eq!(metrics["segments_true"], 30);
+    // Reaches separated by rests: speed minima find them (0.815 when written;
+    // a broken stitching or label matching falls far below).
+    let acc = metrics["label_accuracy"].as_f64().unwrap();
+    assert!(acc > 0.7, "whole-take label accuracy {acc}");
+}
