@@ -2,7 +2,7 @@
 # Figure targets only draw from results/ and never train; specs are order-only
 # prerequisites so a fresh clone's timestamps never start a run.
 .DELETE_ON_ERROR:
-.PHONY: all figures fig3 fig4 fig5 fig6 fig7 fig8 fig4-prior test verify reproduce smoke bench clean deps
+.PHONY: all figures fig3 fig4 fig5 fig6 fig7 fig8 mocap6 fig4-prior test verify reproduce smoke bench clean deps
 
 CARGO   ?= cargo
 SKID    := $(CARGO) run --release --locked --quiet --
@@ -18,7 +18,7 @@ export CARGO_TARGET_DIR ?= $(CURDIR)/target
 
 all: fig4
 
-fig3 fig4 fig5 fig6 fig7 fig8: | deps
+fig3 fig4 fig5 fig6 fig7 fig8 mocap6: | deps
 	$(SKID) figure $@ --results $(RESULTS) --out $(FIGURES)
 
 # Fig. 4 with its 1-D row from the conditional-prior runs

@@ -5,7 +5,7 @@ use std::str::FromStr;
 
 use anyhow::bail;
 
-use crate::figures::{self, Figure, FigureError, Sources, DATA_SETS, STUDIES};
+use crate::figures::{self, mocap6, Figure, FigureError, Sources, DATA_SETS, STUDIES};
 
 #[derive(clap::Args, Debug)]
 pub struct FigureArgs {
@@ -32,7 +32,12 @@ pub struct SlotSpec {
 impl FromStr for SlotSpec {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        let slots: Vec<&str> = DATA_SETS.iter().chain(&STUDIES).map(|s| s.spec).collect();
+        let slots: Vec<&str> = DATA_SETS
+            .iter()
+            .chain(&STUDIES)
+            .chain(&mocap6::SLOTS)
+            .map(|s| s.spec)
+            .collect();
         let (slot, spec) = s.split_once('=').ok_or_else(|| {
             format!(
                 "expected SLOT=SPEC, e.g. synthetic-1d=smoke; slots: {}",

@@ -235,7 +235,7 @@ pub fn f64s(df: &DataFrame, name: &str) -> PolarsResult<Vec<f64>> {
     Ok(c.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
 }
 
-fn strings(df: &DataFrame, name: &str) -> PolarsResult<Vec<String>> {
+pub fn strings(df: &DataFrame, name: &str) -> PolarsResult<Vec<String>> {
     let c = df.column(name)?.cast(&DataType::String)?;
     Ok(c.str()?
         .iter()

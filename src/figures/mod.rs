@@ -18,6 +18,7 @@ mod fig5;
 mod fig6;
 mod fig7;
 mod fig8;
+pub mod mocap6;
 pub mod style;
 
 use std::collections::BTreeMap;
@@ -46,16 +47,19 @@ pub enum Figure {
     Fig7,
     /// A learned 2-D teaching skill sequence (`fig:robot_seq`).
     Fig8,
+    /// Not in the paper: the CMU mocap6 benchmark (issue 18, docs/mocap6.md).
+    Mocap6,
 }
 
 impl Figure {
-    pub const ALL: [Figure; 6] = [
+    pub const ALL: [Figure; 7] = [
         Figure::Fig3,
         Figure::Fig4,
         Figure::Fig5,
         Figure::Fig6,
         Figure::Fig7,
         Figure::Fig8,
+        Figure::Mocap6,
     ];
 
     pub fn name(self) -> &'static str {
@@ -66,6 +70,7 @@ impl Figure {
             Figure::Fig6 => "fig6",
             Figure::Fig7 => "fig7",
             Figure::Fig8 => "fig8",
+            Figure::Mocap6 => "mocap6",
         }
     }
 
@@ -78,6 +83,7 @@ impl Figure {
             Figure::Fig6 => (1500, 640),
             Figure::Fig7 => (1800, 1400),
             Figure::Fig8 => (1300, 1000),
+            Figure::Mocap6 => (1800, 1500),
         }
     }
 
@@ -87,6 +93,7 @@ impl Figure {
             Figure::Fig3 | Figure::Fig4 | Figure::Fig5 | Figure::Fig6 => &DATA_SETS,
             Figure::Fig7 => &STUDIES,
             Figure::Fig8 => std::slice::from_ref(&DATA_SETS[3]),
+            Figure::Mocap6 => &mocap6::SLOTS,
         }
     }
 }
@@ -197,7 +204,7 @@ impl Sources {
 
 #[derive(Debug, thiserror::Error)]
 pub enum FigureError {
-    #[error("unknown figure `{0}`: use one of fig3, fig4, fig5, fig6, fig7, fig8 or all")]
+    #[error("unknown figure `{0}`: use one of fig3, fig4, fig5, fig6, fig7, fig8, mocap6 or all")]
     Unknown(String),
     #[error("{figure}: no collected results in {} for `{spec}`; make them with {command}", results.display())]
     NoResults {
@@ -260,6 +267,7 @@ pub fn draw(figure: Figure, sources: &Sources, out: &Path) -> Result<Drawn, Figu
         Figure::Fig6 => emit(figure, &fig6::Fig6::load(sources)?, out),
         Figure::Fig7 => emit(figure, &fig7::Fig7::load(sources)?, out),
         Figure::Fig8 => emit(figure, &fig8::Fig8::load(sources)?, out),
+        Figure::Mocap6 => emit(figure, &mocap6::Mocap6::load(sources)?, out),
     }
 }
 
