@@ -24,25 +24,7 @@ fn main() {
     let root = Path::new(&root);
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=Cargo.lock");
-    // Only paths that exist: a missing one would rerun this script (and rebuild the crate) every time.
-    for watched in [
-        ".git/HEAD",
-        ".git/refs/heads",
-        ".git/packed-refs",
-        ".git/logs/HEAD",
-    ] {
-        if root.join(watched).exists() {
-            println!("cargo:rerun-if-changed={watched}");
-        }
-    }
-    // The branch's ref file changes with every commit (the folder above does not).
-    if let Ok(head) = std::fs::read_to_string(root.join(".git/HEAD")) {
-        if let Some(r) = head.trim().strip_prefix("ref: ") {
-            if root.join(".git").join(r).exists() {
-                println!("cargo:rerun-if-changed=.git/{r}");
-            }
-        }
-    }
+    watch_git(root);
     println!("cargo:rustc-env=SKID_GIT_COMMIT={}", git_commit(root));
     println!("cargo:rustc-env=SKID_RUSTC_VERSION={}", rustc_version());
     println!(
@@ -53,6 +35,48 @@ fn main() {
         "cargo:rustc-env=SKID_NUMERIC_CRATES={}",
         numeric_crates(root)
     );
+}
+
+/// Reruns this script when HEAD moves. The git folder is asked of git, not
+/// assumed to be `.git/`: in a worktree `.git` is a file, and HEAD lives in
+/// `.git/worktrees/<name>/` while the branch refs stay in the common folder.
+/// Only paths that exist are watched: a missing one would rerun this script
+/// (and rebuild the crate) every time.
+fn watch_git(root: &Path) {
+    let ask = |flag: &str| -> Option<std::path::PathBuf> {
+        let o = Command::new("git")
+            .arg("-C")
+            .arg(root)
+            .args(["rev-parse", flag])
+            .output()
+            .ok()?;
+        o.status
+            .success()
+            .then(|| String::from_utf8_lossy(&o.stdout).trim().into())
+    };
+    let (Some(git), Some(common)) = (ask("--absolute-git-dir"), ask("--git-common-dir")) else {
+        return;
+    };
+    let common = if common.is_absolute() {
+        common
+    } else {
+        root.join(common)
+    };
+    let mut watched = vec![
+        git.join("HEAD"),
+        git.join("logs/HEAD"),
+        common.join("refs/heads"),
+        common.join("packed-refs"),
+    ];
+    // The branch's ref file changes with every commit (the folder above does not).
+    if let Ok(head) = std::fs::read_to_string(git.join("HEAD")) {
+        if let Some(r) = head.trim().strip_prefix("ref: ") {
+            watched.push(common.join(r));
+        }
+    }
+    for path in watched.into_iter().filter(|p| p.exists()) {
+        println!("cargo:rerun-if-changed={}", path.display());
+    }
 }
 
 fn git_commit(root: &Path) -> String {
