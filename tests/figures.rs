@@ -55,7 +55,28 @@ fn planar_spec(dir: &Path) -> PathBuf {
     path
 }
 
-/// Trains and collects both specs once; the tests share the results folder.
+/// mocap6 (the CMU recordings, `skid figure mocap6`) at a few iterations on
+/// few cuts: SKID, and the velocity-minima peer (ar-hmm left out: it takes
+/// minutes), both scored on the whole sequences.
+fn mocap6_specs(dir: &Path) -> [PathBuf; 2] {
+    let data = "data:\n  source:\n    train_trajectories: 100\n    \
+                cuts: {count: 50, test_count: 20, length: [5, 10], unit: time}\n";
+    let skid = dir.join("mocap6-smoke.yaml");
+    fs::write(
+        &skid,
+        format!("dataset: mocap6\nseeds: 1\neval_every: 10\ntrain: {{iterations: 20}}\n{data}"),
+    )
+    .unwrap();
+    let peers = dir.join("peers-mocap6-smoke.yaml");
+    fs::write(
+        &peers,
+        format!("dataset: mocap6\nseeds: 1\nmethod: velocity-minima\n{data}"),
+    )
+    .unwrap();
+    [skid, peers]
+}
+
+/// Trains and collects the specs once; the tests share the results folder.
 fn results() -> &'static (tempfile::TempDir, PathBuf) {
     static R: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
     R.get_or_init(|| {
@@ -63,7 +84,8 @@ fn results() -> &'static (tempfile::TempDir, PathBuf) {
         let results = dir.path().join("results");
         let r = results.to_str().unwrap();
         let planar = planar_spec(dir.path());
-        for spec in [root().join("experiments/smoke.yaml"), planar] {
+        let [mocap6, peers] = mocap6_specs(dir.path());
+        for spec in [root().join("experiments/smoke.yaml"), planar, mocap6, peers] {
             let s = spec.to_str().unwrap();
             ok(&["run", s, "--results", r, "--jobs", "2"]);
             ok(&["collect", s, "--results", r]);
@@ -73,14 +95,18 @@ fn results() -> &'static (tempfile::TempDir, PathBuf) {
 }
 
 /// The slots the fixture fills: 1-D smoke for the 1-D data set and the S-sweep,
-/// the planar smoke for the 2-D teaching data set.
-const FILLED: [&str; 6] = [
+/// the planar smoke for the 2-D teaching data set, the mocap6 smokes for mocap6.
+const FILLED: [&str; 10] = [
     "--spec",
     "synthetic-1d=smoke",
     "--spec",
     "s-sweep=smoke",
     "--spec",
     "teaching-2d-standin=planar-smoke",
+    "--spec",
+    "mocap6=mocap6-smoke",
+    "--spec",
+    "peers-mocap6=peers-mocap6-smoke",
 ];
 
 /// Width, height and the grey levels of an 8-bit RGB PNG.
@@ -163,6 +189,7 @@ fn every_figure_with_data_is_drawn_at_its_size_and_is_not_blank() {
         "{stdout}"
     );
     assert!(stdout.contains("continuous not yet run"), "{stdout}");
+    assert!(stdout.contains("ar-hmm on mocap6 not yet run"), "{stdout}");
     let leftovers: Vec<_> = fs::read_dir(&out)
         .unwrap()
         .flatten()
@@ -247,7 +274,7 @@ fn without_results_every_figure_is_skipped_with_the_command_that_makes_them() {
             "{line}"
         );
     }
-    assert!(stdout.contains("0 of 6 figures drawn"), "{stdout}");
+    assert!(stdout.contains("0 of 7 figures drawn"), "{stdout}");
     assert!(!out.join("fig5.png").exists());
     let single = skid(&["figure", "fig5", "--results", r, "--out", o]);
     let err = String::from_utf8_lossy(&single.stderr);

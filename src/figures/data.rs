@@ -387,7 +387,7 @@ impl JobFiles {
 }
 
 /// A job folder's `job.yaml` as a JSON tree (None if absent or unreadable).
-fn job_yaml(dir: &Path) -> Option<serde_json::Value> {
+pub(crate) fn job_yaml(dir: &Path) -> Option<serde_json::Value> {
     let text = std::fs::read_to_string(dir.join(crate::harness::record::JOB_FILE)).ok()?;
     serde_saphyr::from_str(&text).ok()
 }

@@ -15,7 +15,7 @@ use std::path::Path;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
-use super::data::{f64s, strings, JobFiles, SpecResults};
+use super::data::{f64s, job_yaml, strings, JobFiles, SpecResults};
 use super::style::{self, font, size, skill_color, text, Area, Plot, MUTED};
 use super::{Figure, FigureError, Render, Slot, Sources};
 use crate::data::recordings::load_csv;
@@ -111,10 +111,17 @@ impl Mocap6 {
             .collect();
         let mut methods = vec![(
             "SKID".to_string(),
-            skid.as_ref().map(|r| method(r, None, "SKID")).transpose()?,
+            skid.as_ref()
+                .map(|r| method(r, None, "SKID"))
+                .transpose()?
+                .flatten(),
         )];
         for p in PEERS {
-            let m = peers.as_ref().map(|r| method(r, Some(p), p)).transpose()?;
+            let m = peers
+                .as_ref()
+                .map(|r| method(r, Some(p), p))
+                .transpose()?
+                .flatten();
             methods.push((p.to_string(), m));
         }
         let library = match (&skid, &methods[0].1) {
@@ -139,18 +146,15 @@ impl Mocap6 {
 }
 
 /// The representative run of `method` (all runs when None) and its scores.
-fn method(r: &SpecResults, only: Option<&str>, name: &str) -> Result<Method, FigureError> {
+/// None if the spec has no run of that method.
+fn method(r: &SpecResults, only: Option<&str>, name: &str) -> Result<Option<Method>, FigureError> {
     let err = |reason: String| FigureError::NotDrawable {
         figure: Figure::Mocap6,
         reason,
     };
     let ids = r.job_ids()?;
     let keep: Vec<bool> = match only {
-        Some(m) => strings(&r.runs, "method")
-            .map_err(|e| err(format!("runs.csv has no `method` column: {e}")))?
-            .iter()
-            .map(|v| v == m)
-            .collect(),
+        Some(m) => methods(r, &ids)?.iter().map(|v| v == m).collect(),
         None => vec![true; ids.len()],
     };
     let col = |c: &str| f64s(&r.runs, c).map_err(|e| err(format!("runs.csv: `{c}`: {e}")));
@@ -161,6 +165,9 @@ fn method(r: &SpecResults, only: Option<&str>, name: &str) -> Result<Method, Fig
         col("best.test_ll")?,
     );
     let rows: Vec<usize> = (0..ids.len()).filter(|&i| keep[i]).collect();
+    if rows.is_empty() {
+        return Ok(None);
+    }
     let best = rows
         .iter()
         .copied()
@@ -171,11 +178,29 @@ fn method(r: &SpecResults, only: Option<&str>, name: &str) -> Result<Method, Fig
         })
         .ok_or_else(|| err(format!("no {name} run has a finite best.test_ll")))?;
     let dir = r.dir.join(&ids[best]);
-    Ok(Method {
+    Ok(Some(Method {
         job: ids[best].clone(),
         frames: matched_frames(&dir)?,
         seeds: rows.iter().map(|&i| (acc[i], f1[i], found[i])).collect(),
-    })
+    }))
+}
+
+/// Each job's method: the sweep's `method` column, or (a spec of one method)
+/// `config.method` of its `job.yaml`.
+fn methods(r: &SpecResults, ids: &[String]) -> Result<Vec<String>, FigureError> {
+    if let Ok(m) = strings(&r.runs, "method") {
+        return Ok(m);
+    }
+    ids.iter()
+        .map(|id| {
+            job_yaml(&r.dir.join(id))
+                .and_then(|v| v.pointer("/config/method")?.as_str().map(str::to_string))
+                .ok_or_else(|| FigureError::NotDrawable {
+                    figure: Figure::Mocap6,
+                    reason: format!("job {id}: no `config.method` in its job.yaml"),
+                })
+        })
+        .collect()
 }
 
 /// `whole/labels.csv` of a job, each label replaced by its matched exercise.
