@@ -72,13 +72,14 @@ pub fn score_recordings(
     Ok(scores)
 }
 
-/// A finished SKID run folder: its whole-recording scores, if its data has
-/// any (reopens the run as `skid segment` does, so both agree).
-pub fn score_run(run_dir: &Path) -> Result<Option<Scores>> {
-    let run = TrainedRun::open(run_dir)?;
-    let Some(recs) = recordings_of(&run.cfg)? else {
+/// A finished SKID run of `cfg` in `run_dir`: its whole-recording scores, if
+/// its data has any (reopens the run as `skid segment` does, so both agree;
+/// other runs are not reopened, which would regenerate their data).
+pub fn score_run(cfg: &RunConfig, run_dir: &Path) -> Result<Option<Scores>> {
+    let Some(recs) = recordings_of(cfg)? else {
         return Ok(None);
     };
+    let run = TrainedRun::open(run_dir)?;
     let skills = run.skills();
     score_recordings(&run, &run.data, skills, &recs, run_dir).map(Some)
 }

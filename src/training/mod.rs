@@ -263,7 +263,7 @@ pub fn train(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
     pool.install(|| match cfg.method {
         Method::Skid => {
             train_single_threaded(cfg, opts)?;
-            match crate::apply::whole::score_run(opts.out_dir)? {
+            match crate::apply::whole::score_run(cfg, opts.out_dir)? {
                 Some(scores) => outputs::add_whole(opts.out_dir, scores),
                 None => Ok(()),
             }
