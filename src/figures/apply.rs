@@ -7,7 +7,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::data::{Library, Trajectory};
-use super::fig3::{key, library_panel, trajectory_panel, Labels};
+use super::fig3::{key, library_panel, trajectory_panel_over, Labels};
 use super::fig8::{arrowhead, equal_aspect};
 use super::style::{self, dim_color, skill_color, Area, Axes, Chart, DrawError, Plot};
 use super::{encode_png, FigureError};
@@ -62,7 +62,8 @@ pub fn segments_png(
         let n = shown.len().max(1);
         for (i, (area, (title, tr))) in body.split_evenly((n, 1)).iter().zip(shown).enumerate() {
             let last = i + 1 == shown.len();
-            trajectory_panel(area, tr, title, Labels { x: last, y: true })?;
+            let labels = Labels { x: last, y: true };
+            trajectory_panel_over(area, tr, title, labels, "sample of the recording")?;
         }
         style::caption_line(&foot, caption)
     })

@@ -59,12 +59,24 @@ pub fn trajectory_panel<DB: DrawingBackend>(
     title: &str,
     labels: Labels,
 ) -> Plot {
+    trajectory_panel_over(area, tr, title, labels, "time step")
+}
+
+/// [`trajectory_panel`] with its x axis named `x_name` (e.g. the samples of a
+/// recording rather than the T steps of a trajectory).
+pub fn trajectory_panel_over<DB: DrawingBackend>(
+    area: &Area<DB>,
+    tr: &Trajectory,
+    title: &str,
+    labels: Labels,
+    x_name: &str,
+) -> Plot {
     let y = value_range(tr.values.iter().chain(&tr.reconstruction).copied());
     let x = 0.0..(tr.steps.saturating_sub(1)) as f64;
     let axes = Axes {
         x,
         y: y.clone(),
-        x_desc: if labels.x { "time step" } else { "" },
+        x_desc: if labels.x { x_name } else { "" },
         y_desc: if labels.y { "position" } else { "" },
         title: Some(title),
         x_ticks: true,
