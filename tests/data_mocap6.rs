@@ -22,21 +22,9 @@ const CONVERTED_SHA256: &str = "cb74e27c0cadf3a143de37013998cb235791eda6eec49222
 const SENSOR_SHA256: &str = "d5c3feaa8898dd673ddca1878afef25fde9b0c5fa628c0dc8abbb7834a617568";
 const ACTIONS_SHA256: &str = "7dc8c35237ccc3b45d86ce976f5a38edddedc1fd88eab3957832e0a9be8410d8";
 
-/// Exercise name → skill id, as `scripts/convert_mocap6.py` and docs/data.md say.
-const SKILLS: [&str; 12] = [
-    "ArmCircle",
-    "Box",
-    "Jog",
-    "JumpJack",
-    "KneeRaise",
-    "SideBend",
-    "SideReach",
-    "Squat",
-    "ToeTouchOneHand",
-    "ToeTouchTwoHands",
-    "Twist",
-    "UpDown",
-];
+/// Exercise name → skill id, as `scripts/convert_mocap6.py` and docs/data.md
+/// say; the figure names them from the same list.
+const SKILLS: [&str; 12] = skid::figures::mocap6::EXERCISES;
 
 /// bnpy's sequences in order: CMU trial and number of frames.
 const SEQUENCES: [(&str, usize); 6] = [

@@ -71,6 +71,8 @@ const UNMATCHED: RGBColor = RGBColor(190, 190, 190);
 /// One method's labelling of the sequences and its scores over seeds.
 struct Method {
     job: String,
+    /// Learned label (from 0) → the exercise it is matched to.
+    mapping: Vec<Option<usize>>,
     /// Per sequence (file order), the true exercise each frame's label is matched to.
     frames: BTreeMap<String, Vec<Option<usize>>>,
     /// (label accuracy, boundary F1, segments found) of every seed.
@@ -178,9 +180,11 @@ fn method(r: &SpecResults, only: Option<&str>, name: &str) -> Result<Option<Meth
         })
         .ok_or_else(|| err(format!("no {name} run has a finite best.test_ll")))?;
     let dir = r.dir.join(&ids[best]);
+    let mapping = mapping(&dir)?;
     Ok(Some(Method {
         job: ids[best].clone(),
-        frames: matched_frames(&dir)?,
+        frames: matched_frames(&dir, &mapping)?,
+        mapping,
         seeds: rows.iter().map(|&i| (acc[i], f1[i], found[i])).collect(),
     }))
 }
@@ -203,15 +207,16 @@ fn methods(r: &SpecResults, ids: &[String]) -> Result<Vec<String>, FigureError> 
         .collect()
 }
 
-/// `whole/labels.csv` of a job, each label replaced by its matched exercise.
-fn matched_frames(dir: &Path) -> Result<BTreeMap<String, Vec<Option<usize>>>, FigureError> {
-    let read_err = |path: &Path, reason: String| {
-        FigureError::Read {
+fn read_err(path: &Path, reason: String) -> FigureError {
+    FigureError::Read {
         path: path.to_path_buf(),
         reason,
         fix: "the job has no whole-sequence outputs: rerun it with `skid run` (jobs from before issue 18 lack them)".into(),
     }
-    };
+}
+
+/// The matching of a job's learned labels (from 0) to exercises, `whole/metrics.json`.
+fn mapping(dir: &Path) -> Result<Vec<Option<usize>>, FigureError> {
     let mpath = dir.join("whole/metrics.json");
     let text = std::fs::read_to_string(&mpath).map_err(|e| read_err(&mpath, e.to_string()))?;
     let v: serde_json::Value =
@@ -222,6 +227,14 @@ fn matched_frames(dir: &Path) -> Result<BTreeMap<String, Vec<Option<usize>>>, Fi
         .iter()
         .map(|m| m.as_u64().map(|m| m as usize))
         .collect();
+    Ok(mapping)
+}
+
+/// `whole/labels.csv` of a job, each label replaced by the exercise `mapping` gives it.
+fn matched_frames(
+    dir: &Path,
+    mapping: &[Option<usize>],
+) -> Result<BTreeMap<String, Vec<Option<usize>>>, FigureError> {
     let lpath = dir.join("whole/labels.csv");
     let df = tables::read_csv(&lpath).map_err(|e| read_err(&lpath, format!("{e:#}")))?;
     let demos = strings(&df, "demo").map_err(|e| read_err(&lpath, e.to_string()))?;
@@ -396,16 +409,13 @@ impl Mocap6 {
                 "skid run experiments/mocap6.yaml",
             );
         };
-        let mapping = self.methods[0]
-            .1
-            .as_ref()
-            .and_then(|m| mapping_of(&job.dir).ok().map(|map| (m, map)));
+        let mapping = self.methods[0].1.as_ref().map(|m| &m.mapping);
         let lib = &job.library;
         let body = area.margin(50, 0, 0, 0);
         let cells = body.split_evenly((4, 3));
         for (k, cell) in cells.iter().enumerate().take(lib.skills()) {
-            let name = match &mapping {
-                Some((_, map)) => map
+            let name = match mapping {
+                Some(map) => map
                     .get(k)
                     .copied()
                     .flatten()
@@ -491,24 +501,6 @@ impl Mocap6 {
             ),
         )
     }
-}
-
-fn mapping_of(dir: &Path) -> Result<Vec<Option<usize>>, FigureError> {
-    let path = dir.join("whole/metrics.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| FigureError::Read {
-        path: path.clone(),
-        reason: e.to_string(),
-        fix: "rerun the job".into(),
-    })?;
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| FigureError::Read {
-        path: path.clone(),
-        reason: e.to_string(),
-        fix: "rerun the job".into(),
-    })?;
-    Ok(v["mapping"]
-        .as_array()
-        .map(|a| a.iter().map(|m| m.as_u64().map(|m| m as usize)).collect())
-        .unwrap_or_default())
 }
 
 impl Render for Mocap6 {
