@@ -552,9 +552,10 @@ fn cuts_of(labels: &[usize]) -> Vec<Cut> {
 }
 
 /// Fits the AR-HMM on the fit trajectories (best of `cfg.restarts` EM runs),
-/// labels the fit and test trajectories, and builds the library: each state's
-/// mean training segment resampled to `sub_steps` points (a state that labels
-/// no segment: its noise-free rollout from the data mean).
+/// labels them by their Viterbi paths (the returned `cut` labels any
+/// trajectory so), and builds the library: each state's mean training segment
+/// resampled to `sub_steps` points (a state that labels no segment: its
+/// noise-free rollout from the data mean).
 pub fn fit(series: &Series, skills: usize, sub_steps: usize, cfg: &ArHmmConfig, seed: u64) -> Fit {
     let dim = series.dim;
     let mut best: Option<(ArHmm, f64, u64, usize)> = None;
@@ -571,7 +572,6 @@ pub fn fit(series: &Series, skills: usize, sub_steps: usize, cfg: &ArHmmConfig, 
     let label: CutFn =
         Box::new(move |x: &[f64]| cuts_of(&step_labels(&viterbi_model.viterbi(x), min_segment)));
     let train_cuts: Vec<Vec<Cut>> = series.train.iter().map(|x| label(x)).collect();
-    let test_cuts: Vec<Vec<Cut>> = series.test.iter().map(|x| label(x)).collect();
     let mut sums = vec![vec![0.0; sub_steps * dim]; skills];
     let mut counts = vec![0usize; skills];
     for (x, cuts) in series.train.iter().zip(&train_cuts) {
@@ -608,7 +608,6 @@ pub fn fit(series: &Series, skills: usize, sub_steps: usize, cfg: &ArHmmConfig, 
     Fit {
         cut: label,
         train_cuts,
-        test_cuts,
         library,
         conditioning,
         params,

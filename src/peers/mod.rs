@@ -80,9 +80,8 @@ pub struct Fit {
     /// Segments and labels any trajectory of T steps (test trajectories and
     /// the windows of whole recordings, `crate::apply::whole`).
     pub cut: CutFn,
-    /// Segments of the fit trajectories and of every test trajectory.
+    /// Segments of the fit trajectories.
     pub train_cuts: Vec<Vec<Cut>>,
-    pub test_cuts: Vec<Vec<Cut>>,
     /// S skills of L × D values: the method's typical segment per label.
     pub library: Vec<Vec<f64>>,
     /// S × S row-stochastic skill-transition matrix (row = previous skill).
@@ -187,7 +186,8 @@ pub fn run(cfg: &RunConfig) -> Result<PeerRun, PeerError> {
     };
     let p_sigma = cfg.train.p_sigma;
     let train_ll = reconstruction_ll(&series.train, &fit.train_cuts, &fit, &series, p_sigma);
-    let segmentations = segmentations(&fit.test_cuts, &fit.library, series.steps, series.dim);
+    let test_cuts: Vec<Vec<Cut>> = series.test.iter().map(|x| (fit.cut)(x)).collect();
+    let segmentations = segmentations(&test_cuts, &fit.library, series.steps, series.dim);
     let row = series.steps * series.dim;
     let x: Vec<f32> = series.test.iter().flatten().map(|&v| v as f32).collect();
     let test_ll = evaluation::mean_reconstruction_log_lik(&segmentations, &x, row, p_sigma);

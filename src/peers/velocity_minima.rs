@@ -129,9 +129,9 @@ pub fn boundaries(x: &[f64], dim: usize, cfg: &VelocityMinimaConfig) -> Vec<usiz
     kept
 }
 
-/// Segments every trajectory at its speed minima, clusters the fit
-/// trajectories' segments (resampled to `sub_steps` points) into `skills`
-/// clusters, and labels each test segment with its nearest centroid.
+/// Segments the fit trajectories at their speed minima and clusters their
+/// segments (resampled to `sub_steps` points) into `skills` clusters; the
+/// returned `cut` labels the segments of any trajectory with the nearest centroid.
 pub fn fit(
     series: &Series,
     skills: usize,
@@ -173,7 +173,6 @@ pub fn fit(
             })
             .collect()
     });
-    let test_cuts = series.test.iter().map(|x| label_cuts(x)).collect();
     let conditioning = transition_matrix(&train_cuts, skills);
     let params = serde_json::json!({
         "method": "velocity-minima",
@@ -185,7 +184,6 @@ pub fn fit(
     Fit {
         cut: label_cuts,
         train_cuts,
-        test_cuts,
         library: km.centroids,
         conditioning,
         params,
