@@ -130,13 +130,18 @@ impl Mocap6 {
             (Some(r), Some(m)) => Some(r.job(&m.job)?),
             _ => None,
         };
-        let mut profiles = Vec::new();
-        for (slot, r) in SLOTS.iter().zip([&skid, &peers]) {
-            profiles.push(match r {
-                Some(r) => format!("{}: {}", sources.spec(slot), r.profile()),
-                None => format!("{}: not yet run", sources.spec(slot)),
-            });
-        }
+        // A peer fits to convergence: its "iterations" are EM or Lloyd steps,
+        // not a training profile, so its runs are counted instead.
+        let profiles = vec![
+            match &skid {
+                Some(r) => format!("{}: {}", sources.spec(&SLOTS[0]), r.profile()),
+                None => format!("{}: not yet run", sources.spec(&SLOTS[0])),
+            },
+            match &peers {
+                Some(r) => format!("{}: {} peer runs", sources.spec(&SLOTS[1]), r.n_runs()),
+                None => format!("{}: not yet run", sources.spec(&SLOTS[1])),
+            },
+        ];
         Ok(Self {
             channels: channel_stats(&recordings),
             recordings,
