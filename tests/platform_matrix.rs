@@ -272,8 +272,8 @@ fn outputs_are_bit_identical_across_cpu_models_with_fma() {
     }
 }
 
-/// The stored records (results/*/job.yaml, written before the numeric
-/// platform existed) derive to one numeric platform inside the guarantee;
+/// The stored records (results/*/job.yaml; most written before the numeric
+/// platform existed, which derive it) are of one numeric platform inside the guarantee;
 /// on a machine of that platform (this one) `verify --rerun` judges them
 /// IDENTICAL or DEFECT. Needs no qemu.
 #[test]
@@ -290,7 +290,12 @@ fn the_stored_records_derive_to_one_numeric_platform() {
                 continue;
             }
             let rec = skid::harness::record::JobRecord::read(&job.path()).unwrap();
-            assert!(rec.provenance.numeric.is_none(), "{}", job.path().display());
+            // Records made since the numeric platform existed carry it; it must
+            // be what their other fields derive to, as for the older records.
+            if let Some(recorded) = &rec.provenance.numeric {
+                let derived = skid::provenance::NumericPlatform::from_legacy(&rec.provenance);
+                assert_eq!(*recorded, derived, "{}", job.path().display());
+            }
             let p = rec.provenance.numeric_platform();
             platforms.entry(p.id()).or_insert((p, 0)).1 += 1;
         }
