@@ -55,29 +55,37 @@ fn gemm(dst: &mut [f32], acc: bool, a: View, b: View, (m, k, n): (usize, usize, 
     }
     // SAFETY: the asserts bound every index the strides reach: operands are dense
     // m × k and k × n matrices (or their transposes) and dst is a dense m × n one.
-    unsafe {
-        gemm::gemm(
-            m,
-            n,
-            k,
-            dst.as_mut_ptr(),
-            1,
-            n as isize,
-            acc,
-            a.p.as_ptr(),
-            a.cs,
-            a.rs,
-            b.p.as_ptr(),
-            b.cs,
-            b.rs,
-            if acc { 1.0 } else { 0.0 },
-            1.0,
-            false,
-            false,
-            false,
-            gemm::Parallelism::None,
-        )
-    }
+    unsafe { gemm_raw(dst.as_mut_ptr(), acc, a, b, (m, k, n)) }
+}
+
+/// The one call into gemm: `dst (m × n, row-major) = a · b`, or `+=` when `acc`,
+/// single-threaded.
+///
+/// # Safety
+/// `dst` must be valid for m × n writes (and reads when `acc`), and the strides of
+/// `a` and `b` must stay inside their slices for an m × k and a k × n operand.
+unsafe fn gemm_raw(dst: *mut f32, acc: bool, a: View, b: View, (m, k, n): (usize, usize, usize)) {
+    gemm::gemm(
+        m,
+        n,
+        k,
+        dst,
+        1,
+        n as isize,
+        acc,
+        a.p.as_ptr(),
+        a.cs,
+        a.rs,
+        b.p.as_ptr(),
+        b.cs,
+        b.rs,
+        if acc { 1.0 } else { 0.0 },
+        1.0,
+        false,
+        false,
+        false,
+        gemm::Parallelism::None,
+    )
 }
 
 /// `a (m × k) · b (k × n)` into a new buffer. gemm does not read its destination
@@ -97,27 +105,7 @@ fn gemm_new(a: View, b: View, (m, k, n): (usize, usize, usize)) -> Vec<f32> {
     // capacity for the dense m × n result, which gemm writes in full without reading
     // it (`read_dst` false, k > 0), through the raw pointer, before `set_len`.
     unsafe {
-        gemm::gemm(
-            m,
-            n,
-            k,
-            dst.as_mut_ptr(),
-            1,
-            n as isize,
-            false,
-            a.p.as_ptr(),
-            a.cs,
-            a.rs,
-            b.p.as_ptr(),
-            b.cs,
-            b.rs,
-            0.0,
-            1.0,
-            false,
-            false,
-            false,
-            gemm::Parallelism::None,
-        );
+        gemm_raw(dst.as_mut_ptr(), false, a, b, (m, k, n));
         dst.set_len(m * n);
     }
     dst
