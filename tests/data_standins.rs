@@ -305,3 +305,40 @@ fn bad_stand_in_configs_name_their_field() {
         "data.source.augmentation_std"
     );
 }
+
+/// `test_executions: 0` / `test_demonstrations: 0` (issue 19, test split): the
+/// test set is cut from the training recordings. Without augmentation noise, a
+/// test trajectory then repeats a training one exactly where the same cut or
+/// demonstration is drawn, which held-out recordings never do.
+#[test]
+fn a_zero_held_out_count_takes_the_test_set_from_the_training_recordings() {
+    for name in ["hri-2d-standin", "teaching-2d-standin"] {
+        let mut cfg = small(name);
+        let mut shared = cfg.clone();
+        match (&mut cfg.source, &mut shared.source) {
+            (DataSource::HriStandin(h), DataSource::HriStandin(s)) => {
+                (h.augmentation_std, s.augmentation_std) = (0.0, 0.0);
+                s.test_executions = 0;
+            }
+            (DataSource::TeachingStandin(t), DataSource::TeachingStandin(s)) => {
+                (t.augmentation_std, s.augmentation_std) = (0.0, 0.0);
+                s.test_demonstrations = 0;
+            }
+            _ => unreachable!(),
+        }
+        let held_out = generate(&cfg).unwrap();
+        let same = generate(&shared).unwrap();
+        assert_eq!(held_out.train, same.train, "{name}: training set unchanged");
+        let repeats = |d: &Dataset| d.test.iter().filter(|t| d.train.contains(t)).count();
+        assert_eq!(repeats(&held_out), 0, "{name}: held out");
+        let n = same.test.len();
+        // HRI: 1,000 cuts of ~1,500 possible ones, so most test cuts recur; teaching:
+        // every test trajectory is one of the training demonstrations.
+        let want = if name == "hri-2d-standin" { n / 3 } else { n };
+        assert!(
+            repeats(&same) >= want,
+            "{name}: {} of {n} test trajectories repeat a training one",
+            repeats(&same)
+        );
+    }
+}

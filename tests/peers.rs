@@ -129,3 +129,48 @@ fn peers_trained_on_cuts_are_scored_on_the_whole_recordings() {
     let acc = metrics["label_accuracy"].as_f64().unwrap();
     assert!(acc > 0.7, "whole-take label accuracy {acc}");
 }
+
+/// Issue 19: on a stand-in, whose ground truth knows the rests between moves,
+/// a job stores the rest-aware boundary score (`rest_aware` in summary.json,
+/// `rest_aware.*` in runs.csv); `skid rescore` adds it to a job that lacks it,
+/// byte for byte as the run wrote it, and keeps SHA256SUMS right.
+#[test]
+fn a_stand_in_job_stores_the_rest_aware_score_and_rescore_restores_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("rests.yaml");
+    fs::write(
+        &spec,
+        "dataset: hri-2d-standin\nseeds: 1\nmethod: velocity-minima\n\
+         data:\n  source: {cuts: 100, train_trajectories: 300, test_cuts: 30, test_trajectories: 60}\n",
+    )
+    .unwrap();
+    let results = dir.path().join("results");
+    let spec = spec.to_str().unwrap();
+    skid(&["run", spec, "--jobs", "1"], &results);
+    skid(&["collect", spec], &results);
+    assert!(header(&results.join("rests/runs.csv")).contains("rest_aware.f1"));
+    let job = fs::read_dir(results.join("rests"))
+        .unwrap()
+        .flatten()
+        .find(|e| e.path().is_dir())
+        .unwrap()
+        .path();
+    let path = job.join("summary.json");
+    let written = fs::read_to_string(&path).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&written).unwrap();
+    let rest = v["rest_aware"]["f1"].as_f64().expect("rest_aware.f1");
+    let plain = v["final"]["boundary_f1"].as_f64().unwrap();
+    // A hit within ±5 steps of a boundary is inside its widened rest too.
+    assert!(rest >= plain, "rest-aware F1 {rest} < ±5 F1 {plain}");
+    v.as_object_mut().unwrap().remove("rest_aware");
+    fs::write(&path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let broken = Command::new(SKID)
+        .args(["verify", "--results"])
+        .arg(&results)
+        .output()
+        .unwrap();
+    assert!(!broken.status.success(), "verify sees the edited summary");
+    skid(&["rescore", spec], &results);
+    assert_eq!(fs::read_to_string(&path).unwrap(), written);
+    skid(&["verify"], &results);
+}

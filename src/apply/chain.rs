@@ -54,6 +54,7 @@ fn recording(id: &str, parts: &[&Trajectory], dim: usize, per_skill: Option<usiz
             goals: Vec::new(),
             boundaries: Vec::new(),
             skills: Vec::new(),
+            rests: None,
         }),
     };
     for p in parts {
@@ -133,6 +134,7 @@ mod tests {
                 goals,
                 boundaries,
                 skills,
+                rests: None,
             }),
         }
     }

@@ -11,7 +11,8 @@
 //! - `compose`: skills chained into one path;
 //! - `library`: the library as a table;
 //! - `whole`: whole recordings of a run trained on their cuts, scored as the
-//!   HMM segmentation literature does (issue 18).
+//!   HMM segmentation literature does (issue 18);
+//! - `rests`: the rest-aware boundary score of a run on the stand-ins (issue 19).
 //!
 //! The rules and their failure modes are in docs/apply.md.
 
@@ -20,6 +21,7 @@ pub mod compose;
 pub mod library;
 pub mod load;
 pub mod outputs;
+pub mod rests;
 pub mod scales;
 pub mod score;
 pub mod segment;

@@ -30,6 +30,19 @@ pub enum HarnessCommand {
     Slurm(SlurmArgs),
     /// Run the job on line I of a `skid slurm` manifest (what each array task runs).
     RunOne(RunOneArgs),
+    /// Add scores introduced after a spec's jobs finished (the rest-aware
+    /// boundary F1 on the stand-ins) to their summary.json and SHA256SUMS.
+    Rescore(RescoreArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct RescoreArgs {
+    /// The experiment spec, e.g. experiments/hri-2d-standin.yaml.
+    pub spec: PathBuf,
+    #[command(flatten)]
+    pub select: Selection,
+    #[command(flatten)]
+    pub place: Place,
 }
 
 /// Which jobs of a spec, as `skid run`, `collect` and `verify --rerun`/`--against` share them.
@@ -168,6 +181,7 @@ pub fn run(cmd: HarnessCommand) -> anyhow::Result<()> {
         },
         HarnessCommand::Slurm(a) => slurm::plan(&a),
         HarnessCommand::RunOne(a) => slurm::run_one(&a),
+        HarnessCommand::Rescore(a) => rescore(&a),
     }
 }
 
@@ -306,6 +320,34 @@ fn collect(a: &CollectArgs) -> anyhow::Result<()> {
     written
 }
 
+/// `skid rescore`: the missing scores added job by job, then the tables again.
+fn rescore(a: &RescoreArgs) -> anyhow::Result<()> {
+    let plan = load_plan(&a.spec, &plan_options(&a.select, None))?;
+    let layout = layout(&a.place);
+    let start = Instant::now();
+    let done = crate::harness::rescore::rescore(&plan, &layout, |job, what| {
+        eprintln!("{what:>8} {}", label(job))
+    })?;
+    eprintln!(
+        "{}: {} added, {} had them, {} without rests, {} not finished ({:.1} s)",
+        plan.spec,
+        done.added,
+        done.present,
+        done.not_applicable,
+        done.unfinished,
+        start.elapsed().as_secs_f64()
+    );
+    if done.added > 0 {
+        // The tables hold every seed, whichever were rescored.
+        let all = PlanOptions {
+            seeds: None,
+            ..plan_options(&a.select, None)
+        };
+        write_tables(&load_plan(&a.spec, &all)?, &layout, start)?;
+    }
+    Ok(())
+}
+
 /// Collects a plan's finished jobs into runs.csv and curves.csv and says so.
 fn write_tables(plan: &Plan, layout: &Layout, start: Instant) -> anyhow::Result<()> {
     let tables = tables::collect(plan, layout)?;
@@ -382,7 +424,7 @@ impl HarnessCommand {
     /// Whether the command trains (and so depends on the numeric platform).
     pub fn trains(&self) -> bool {
         match self {
-            HarnessCommand::Run(_) | HarnessCommand::RunOne(_) => true,
+            HarnessCommand::Run(_) | HarnessCommand::RunOne(_) | HarnessCommand::Rescore(_) => true,
             HarnessCommand::Verify(a) => a.rerun.is_some(),
             HarnessCommand::Collect(_) | HarnessCommand::Slurm(_) => false,
         }

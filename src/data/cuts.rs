@@ -239,6 +239,7 @@ pub fn clip_truth(truth: &TimedTruth, window: [f64; 2], steps: usize) -> GroundT
         goals: Vec::new(),
         boundaries,
         skills,
+        rests: None,
     }
 }
 
@@ -275,6 +276,7 @@ mod tests {
                 goals: Vec::new(),
                 skills: (0..segments).map(|k| k % 3).collect(),
                 boundaries,
+                rests: None,
             }),
             times,
         }

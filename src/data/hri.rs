@@ -36,7 +36,9 @@ pub struct HriConfig {
     pub goals_per_cut: [usize; 2],
     /// Augmented training trajectories (the paper: 30,000).
     pub train_trajectories: usize,
-    /// Held-out executions for the test set (not in the paper).
+    /// Held-out executions for the test set (not in the paper); 0 cuts the test
+    /// set from the training executions instead, the paper's likely reading
+    /// (issue 19, "test split"): new cuts and augmentations, same recordings.
     pub test_executions: usize,
     pub test_cuts: usize,
     pub test_trajectories: usize,
@@ -114,6 +116,11 @@ pub fn generate_hri(cfg: &DataConfig, hri: &HriConfig) -> Dataset {
             &mut stream_rng(cfg.seed, AUGMENT, index),
         )
     };
+    // `test_executions: 0`: the same executions as training (same stream domain).
+    let (test_domain, test_executions) = match hri.test_executions {
+        0 => (TRAIN_EXECUTION, hri.executions),
+        n => (TEST_EXECUTION, n),
+    };
     let g = hri.goals.len();
     Dataset {
         name: cfg.name.clone(),
@@ -127,8 +134,8 @@ pub fn generate_hri(cfg: &DataConfig, hri: &HriConfig) -> Dataset {
             0,
         ),
         test: split(
-            TEST_EXECUTION,
-            hri.test_executions,
+            test_domain,
+            test_executions,
             hri.test_cuts,
             hri.test_trajectories,
             1,
@@ -173,6 +180,7 @@ fn window_and_truth(hri: &HriConfig, run: &Performance, c: Cut) -> ([f64; 2], Ti
         skills: goals.windows(2).map(|w| skill_id(w[0], w[1], g)).collect(),
         boundaries: run.visit_times[c.first + 1..last].to_vec(),
         goals,
+        rests: Some(run.rests[c.first + 1..last].to_vec()),
     };
     ([run.visit_times[c.first], run.visit_times[last]], truth)
 }

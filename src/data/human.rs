@@ -165,6 +165,9 @@ pub struct Performance {
     pub goals: Vec<usize>,
     /// Middle of the rest at each visit (s).
     pub visit_times: Vec<f64>,
+    /// The rest at each visit, `[start, end]` (s): no submovement is under way
+    /// in it, so the hand holds still up to the tracker's noise.
+    pub rests: Vec<[f64; 2]>,
 }
 
 /// Simulates one person moving through the goal sequence `visits` (indices into
@@ -196,14 +199,17 @@ pub fn perform(
     };
     let mut moves = Vec::with_capacity(last);
     let mut visit_times = Vec::with_capacity(visits.len());
+    let mut rests = Vec::with_capacity(visits.len());
     let first = dwell(rng, 0);
     visit_times.push(0.5 * first);
+    rests.push([0.0, first]);
     let mut t = first;
     for k in 0..last {
         let length = tempo * slowdown(k);
         let m = movement(rng, human, &places[k], &places[k + 1], t, length, d_min);
         let rest = dwell(rng, k + 1);
         visit_times.push(m.end() + 0.5 * rest);
+        rests.push([m.end(), m.end() + rest]);
         t = m.end() + rest;
         moves.push(m);
     }
@@ -214,6 +220,7 @@ pub fn perform(
         values,
         goals: visits.to_vec(),
         visit_times,
+        rests,
     }
 }
 

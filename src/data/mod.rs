@@ -101,6 +101,13 @@ pub struct GroundTruth {
     pub boundaries: Vec<usize>,
     /// Skill id of each segment (n entries), see [`skill_id`].
     pub skills: Vec<usize>,
+    /// Where the data have rests between movements (the human-motion stand-ins):
+    /// for each internal boundary, the rest around it as the first and last step
+    /// of the rest, `[lo, hi]` with lo <= boundary <= hi; `None` where no rests
+    /// are known (synthetic sets, CSV recordings). Read by the rest-aware
+    /// boundary score ([`crate::evaluation::metrics::rest_boundary_f1`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rests: Option<Vec<[usize; 2]>>,
 }
 
 /// One demonstration: `values[t * dim + d]`, raw (not standardised) units.

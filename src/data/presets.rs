@@ -256,12 +256,6 @@ impl HriConfig {
         )?;
         if self.test_trajectories > 0 {
             at_least(
-                "data.source.test_executions",
-                self.test_executions,
-                1,
-                "a test set needs at least 1 held-out execution",
-            )?;
-            at_least(
                 "data.source.test_cuts",
                 self.test_cuts,
                 1,
@@ -313,12 +307,14 @@ impl TeachingConfig {
             "make at least 1 training trajectory per box count",
         )?;
         if self.test_per_count > 0 {
-            at_least(
-                "data.source.test_demonstrations",
-                self.test_demonstrations,
-                counts,
-                "a test set needs one held-out demonstration per box count",
-            )?;
+            if self.test_demonstrations != 0 {
+                at_least(
+                    "data.source.test_demonstrations",
+                    self.test_demonstrations,
+                    counts,
+                    "a test set needs one held-out demonstration per box count, or 0 to augment the training demonstrations",
+                )?;
+            }
         }
         positive("data.source.carry_slowdown", self.carry_slowdown, "factor")?;
         range("data.source.edge_dwell", self.edge_dwell, 0.0, "[0.1, 0.4]")?;

@@ -430,6 +430,7 @@ fn segments(demo: &[Row], skill_col: usize) -> Result<TimedTruth, GroupProblem> 
         goals: Vec::new(),
         boundaries: Vec::new(),
         skills: vec![demo[0].skill.expect("skill column")],
+        rests: None,
     };
     for w in demo.windows(2) {
         let skill = w[1].skill.expect("skill column");

@@ -32,6 +32,9 @@ pub struct TimedTruth {
     pub boundaries: Vec<f64>,
     /// Skill id of each of the n segments.
     pub skills: Vec<usize>,
+    /// Per internal boundary, the rest around it `[start, end]` in time, where
+    /// known (see [`GroundTruth::rests`]).
+    pub rests: Option<Vec<[f64; 2]>>,
 }
 
 /// A recording resampled to T steps: the base that augmented copies disturb.
@@ -91,10 +94,24 @@ pub fn truth_in_steps(
             "its segments fall on steps {boundaries:?} of {steps}: a segment shorter than one step after resampling"
         ));
     }
+    // A rest is stretched to the steps nearest its ends; clamped so that it
+    // holds its boundary whatever the rounding.
+    let rests = truth.rests.as_ref().map(|rs| {
+        rs.iter()
+            .zip(&boundaries)
+            .map(|(&[s, e], &b)| {
+                [
+                    step_of(s, window, steps).min(b),
+                    step_of(e, window, steps).max(b),
+                ]
+            })
+            .collect()
+    });
     Ok(GroundTruth {
         goals: truth.goals.clone(),
         boundaries,
         skills: truth.skills.clone(),
+        rests,
     })
 }
 
@@ -175,9 +192,11 @@ mod tests {
             goals: vec![],
             boundaries: vec![1.0, 2.0],
             skills: vec![0, 1, 2],
+            rests: Some(vec![[0.9, 1.2], [1.95, 2.0]]),
         };
         let gt = truth_in_steps(&truth, [0.0, 3.0], 301).unwrap();
         assert_eq!(gt.boundaries, vec![100, 200]);
+        assert_eq!(gt.rests, Some(vec![[90, 120], [195, 200]]));
         let squeezed = TimedTruth {
             boundaries: vec![1.0, 1.001],
             ..truth

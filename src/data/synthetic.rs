@@ -102,6 +102,7 @@ impl<'a> Generator<'a> {
             skills: goals.windows(2).map(|w| skill_id(w[0], w[1], g)).collect(),
             boundaries: minjerk::boundary_steps(&s.knots),
             goals,
+            rests: None,
         };
         Trajectory {
             values: s.values.iter().map(|&v| v as f32).collect(),

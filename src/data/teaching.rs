@@ -28,7 +28,9 @@ pub struct TeachingConfig {
     pub demonstrations: usize,
     /// Augmented training trajectories per box count (the paper: 5,000).
     pub train_per_count: usize,
-    /// Held-out demonstrations for the test set (not in the paper).
+    /// Held-out demonstrations for the test set (not in the paper); 0 augments
+    /// the training demonstrations instead (with the test set's own noise), the
+    /// paper's likely reading (issue 19, "test split").
     pub test_demonstrations: usize,
     pub test_per_count: usize,
     /// A carry takes this many times as long as a reach of the same length.
@@ -93,6 +95,11 @@ pub fn generate_teaching(cfg: &DataConfig, teach: &TeachingConfig) -> Dataset {
         }
         out
     };
+    // `test_demonstrations: 0`: the training demonstrations (same stream domain).
+    let (test_domain, test_demonstrations) = match teach.test_demonstrations {
+        0 => (TRAIN_DEMO, teach.demonstrations),
+        n => (TEST_DEMO, n),
+    };
     let g = teach.goals.len();
     Dataset {
         name: cfg.name.clone(),
@@ -105,8 +112,8 @@ pub fn generate_teaching(cfg: &DataConfig, teach: &TeachingConfig) -> Dataset {
             teach.train_per_count,
         ),
         test: split(
-            TEST_DEMO,
-            teach.test_demonstrations,
+            test_domain,
+            test_demonstrations,
             AUGMENT_TEST,
             teach.test_per_count,
         ),
@@ -142,6 +149,7 @@ pub fn demonstrate(teach: &TeachingConfig, i: usize, rng: &mut Pcg64) -> Recordi
     let truth = TimedTruth {
         skills: visits.windows(2).map(|w| skill_id(w[0], w[1], g)).collect(),
         boundaries: p.visit_times[1..visits.len() - 1].to_vec(),
+        rests: Some(p.rests[1..visits.len() - 1].to_vec()),
         goals: visits,
     };
     Recording {

@@ -62,21 +62,7 @@ pub fn boundary_f1(pred: &[Vec<f64>], truth: &[Vec<usize>], tol: f64) -> Boundar
         n_pred += p.len();
         n_true += t.len();
     }
-    let precision = ratio_or_one(tp, n_pred);
-    let recall = ratio_or_one(tp, n_true);
-    let f1 = if precision + recall > 0.0 {
-        2.0 * precision * recall / (precision + recall)
-    } else {
-        0.0
-    };
-    BoundaryScore {
-        precision,
-        recall,
-        f1,
-        tp,
-        n_pred,
-        n_true,
-    }
+    score(tp, n_pred, n_true)
 }
 
 fn ratio_or_one(num: usize, den: usize) -> f64 {
@@ -97,6 +83,8 @@ fn ratio_or_one(num: usize, den: usize) -> f64 {
 /// matched, re-point that pair to the other. If M has (p, t') and (p', t), then
 /// p' ≥ p and t' ≥ t give p' − t' ≤ p' − t ≤ tol and t' − p' ≤ t' − p ≤ tol, so
 /// swapping to (p, t), (p', t') keeps M valid and as large. Induction on what is left.
+/// ([`matched_in_spans`] generalises it to rests; this one is kept as it was, so
+/// stored scores are recomputed bit for bit.)
 fn matched_boundaries(pred: &[f64], truth: &[usize], tol: f64) -> usize {
     let mut p = pred.to_vec();
     p.sort_by(f64::total_cmp);
@@ -115,6 +103,117 @@ fn matched_boundaries(pred: &[f64], truth: &[usize], tol: f64) -> usize {
         }
     }
     hits
+}
+
+/// Size of a maximum one-to-one matching of `pred` to the true `spans` where p
+/// matches span [lo, hi] if lo − tol ≤ p ≤ hi + tol. The spans must be ordered
+/// with both ends non-decreasing (true of points and of disjoint rests).
+///
+/// Greedy two-pointer on the sorted lists; it is optimal. Let p be the smallest
+/// prediction and s = [lo, hi] the first span left. (a) If p < lo − tol, p is
+/// below every later span too (their lo are ≥ lo), so dropping p loses nothing;
+/// (b) if p > hi + tol, every later prediction is above s too, so dropping s loses
+/// nothing. (c) Otherwise p matches s and some maximum matching contains (p, s):
+/// take any maximum matching M. If p and s are both free in M, add the pair. If
+/// only one is matched, re-point that pair to the other. If M has (p, s') and
+/// (p', s), then p' ≥ p ≥ lo − tol and p' ≤ hi + tol ≤ hi' + tol give (p', s'),
+/// and p ≤ p' ≤ hi + tol with p ≥ lo − tol gives (p, s), so swapping keeps M valid
+/// and as large. Induction on what is left.
+fn matched_in_spans(pred: &[f64], spans: &[[f64; 2]], tol: f64) -> usize {
+    assert!(
+        spans
+            .windows(2)
+            .all(|w| w[0][0] <= w[1][0] && w[0][1] <= w[1][1])
+            && spans.iter().all(|s| s[0] <= s[1]),
+        "matched_in_spans: spans {spans:?} are not ordered"
+    );
+    let mut p = pred.to_vec();
+    p.sort_by(f64::total_cmp);
+    let (mut i, mut j, mut hits) = (0, 0, 0);
+    while i < p.len() && j < spans.len() {
+        let [lo, hi] = spans[j];
+        if p[i] < lo - tol {
+            i += 1;
+        } else if p[i] > hi + tol {
+            j += 1;
+        } else {
+            hits += 1;
+            i += 1;
+            j += 1;
+        }
+    }
+    hits
+}
+
+/// Rest-aware boundary F1 (issue 19, "the metric"): as [`boundary_f1`], but a
+/// predicted boundary matches a true one if it lies inside the rest around it,
+/// widened by `tol` on both sides. On the human-motion stand-ins the true
+/// boundary is the middle of a rest of 10-40 steps, where any cut is as right as
+/// another; `rests[k]` holds, per internal boundary of trajectory k, the first
+/// and last step of its rest. Where a rest is a single step (no rest) the score
+/// is [`boundary_f1`]'s.
+///
+/// # Panics
+/// If the lengths disagree (trajectories, or rests and boundaries of one
+/// trajectory, as `truth[k]` gives them), a rest does not hold its boundary, or
+/// a predicted boundary is not finite.
+pub fn rest_boundary_f1(
+    pred: &[Vec<f64>],
+    truth: &[Vec<usize>],
+    rests: &[Vec<[usize; 2]>],
+    tol: f64,
+) -> BoundaryScore {
+    assert_eq!(pred.len(), truth.len(), "rest_boundary_f1: pred has {} trajectories, truth {}; pass one entry per trajectory in both", pred.len(), truth.len());
+    assert_eq!(
+        rests.len(),
+        truth.len(),
+        "rest_boundary_f1: rests has {} trajectories, truth {}",
+        rests.len(),
+        truth.len()
+    );
+    let (mut tp, mut n_pred, mut n_true) = (0, 0, 0);
+    for ((p, t), r) in pred.iter().zip(truth).zip(rests) {
+        assert_eq!(
+            r.len(),
+            t.len(),
+            "rest_boundary_f1: {} rests for {} boundaries",
+            r.len(),
+            t.len()
+        );
+        assert!(
+            r.iter().zip(t).all(|(&[lo, hi], &b)| lo <= b && b <= hi),
+            "rest_boundary_f1: rests {r:?} do not hold the boundaries {t:?}"
+        );
+        assert!(
+            p.iter().all(|b| b.is_finite()),
+            "rest_boundary_f1: non-finite predicted boundary {p:?}"
+        );
+        let spans: Vec<[f64; 2]> = r.iter().map(|&[lo, hi]| [lo as f64, hi as f64]).collect();
+        tp += matched_in_spans(p, &spans, tol);
+        n_pred += p.len();
+        n_true += t.len();
+    }
+    score(tp, n_pred, n_true)
+}
+
+/// Precision, recall and F1 of `tp` hits among `n_pred` predicted and `n_true`
+/// true boundaries (see [`boundary_f1`] for the empty cases).
+fn score(tp: usize, n_pred: usize, n_true: usize) -> BoundaryScore {
+    let precision = ratio_or_one(tp, n_pred);
+    let recall = ratio_or_one(tp, n_true);
+    let f1 = if precision + recall > 0.0 {
+        2.0 * precision * recall / (precision + recall)
+    } else {
+        0.0
+    };
+    BoundaryScore {
+        precision,
+        recall,
+        f1,
+        tp,
+        n_pred,
+        n_true,
+    }
 }
 
 /// Accuracy of the number of segments (design note, "What a run reports").
@@ -488,6 +587,53 @@ mod tests {
         assert_eq!((only_true.recall, only_true.f1), (0.0, 0.0));
         let only_pred = boundary_f1(&[vec![50.0]], &[vec![]], 5.0);
         assert_eq!((only_pred.precision, only_pred.f1), (0.0, 0.0));
+    }
+
+    // --- rest-aware boundaries ---
+
+    #[test]
+    fn a_cut_anywhere_in_the_rest_or_within_the_tolerance_of_it_counts() {
+        let truth = [vec![50, 120]];
+        let rests = [vec![[40, 60], [110, 130]]];
+        let hit = |p: f64| rest_boundary_f1(&[vec![p]], &truth, &rests, 5.0).tp;
+        assert_eq!([hit(35.0), hit(41.0), hit(60.0), hit(65.0)], [1, 1, 1, 1]);
+        assert_eq!([hit(34.9), hit(65.1), hit(90.0)], [0, 0, 0]);
+        // Today's ±5 F1 counts only 45..=55 for the first boundary.
+        assert_eq!(boundary_f1(&[vec![41.0]], &truth, 5.0).tp, 0);
+    }
+
+    #[test]
+    fn two_cuts_in_one_rest_count_once_and_the_matching_is_optimal() {
+        let s = rest_boundary_f1(&[vec![42.0, 58.0]], &[vec![50]], &[vec![[40, 60]]], 5.0);
+        assert_eq!((s.tp, s.n_pred, s.n_true), (1, 2, 1));
+        // 62 fits both widened rests [35, 65] and [60, 85]; 58 only the first.
+        // Pairing 62 with the first would lose a hit.
+        let s = rest_boundary_f1(
+            &[vec![62.0, 58.0]],
+            &[vec![50, 75]],
+            &[vec![[40, 60], [65, 80]]],
+            5.0,
+        );
+        assert_eq!(s.tp, 2);
+    }
+
+    #[test]
+    fn rests_of_one_step_give_the_plus_minus_tolerance_score() {
+        let mut rng = rand_pcg::Pcg64::new(7, 11);
+        use rand::Rng;
+        for _ in 0..200 {
+            let n = rng.gen_range(0..5);
+            let mut t: Vec<usize> = (0..n).map(|_| rng.gen_range(1..199)).collect();
+            t.sort_unstable();
+            t.dedup();
+            let p: Vec<f64> = (0..rng.gen_range(0..6))
+                .map(|_| rng.gen_range(0.0..199.0))
+                .collect();
+            let points: Vec<[usize; 2]> = t.iter().map(|&b| [b, b]).collect();
+            let a = boundary_f1(&[p.clone()], &[t.clone()], 5.0);
+            let b = rest_boundary_f1(&[p], &[t], &[points], 5.0);
+            assert_eq!(a, b);
+        }
     }
 
     // --- segment counts ---

@@ -197,6 +197,49 @@ pub fn mean_reconstruction_log_lik(
     total / segs.len().max(1) as f64
 }
 
+/// Boundary F1 (±`tol` steps) of `segs`, the segmentations of `data.test`,
+/// where every test trajectory has ground truth; as the evaluation scores it.
+pub fn boundary_score(
+    segs: &[Segmentation],
+    data: &Dataset,
+    tol: f64,
+) -> Option<metrics::BoundaryScore> {
+    let true_b: Vec<Vec<usize>> = data
+        .test
+        .iter()
+        .map(|t| t.truth.as_ref().map(|g| g.boundaries.clone()))
+        .collect::<Option<_>>()?;
+    let pred: Vec<Vec<f64>> = segs.iter().map(|s| boundaries(s, data.steps)).collect();
+    Some(metrics::boundary_f1(&pred, &true_b, tol))
+}
+
+/// The rest-aware boundary score ([`metrics::rest_boundary_f1`], ±[`BOUNDARY_TOLERANCE`]
+/// around each rest) of `segs`, the segmentations of `data.test`, where every
+/// test trajectory's ground truth knows its rests (the human-motion stand-ins);
+/// `None` otherwise.
+pub fn rest_aware(segs: &[Segmentation], data: &Dataset) -> Option<metrics::BoundaryScore> {
+    let truths: Vec<&GroundTruth> = data
+        .test
+        .iter()
+        .map(|t| t.truth.as_ref())
+        .collect::<Option<_>>()?;
+    let rests: Vec<Vec<[usize; 2]>> = truths
+        .iter()
+        .map(|g| g.rests.clone())
+        .collect::<Option<_>>()?;
+    if truths.is_empty() {
+        return None;
+    }
+    let pred: Vec<Vec<f64>> = segs.iter().map(|s| boundaries(s, data.steps)).collect();
+    let true_b: Vec<Vec<usize>> = truths.iter().map(|g| g.boundaries.clone()).collect();
+    Some(metrics::rest_boundary_f1(
+        &pred,
+        &true_b,
+        &rests,
+        BOUNDARY_TOLERANCE,
+    ))
+}
+
 /// Internal boundaries of a segmentation in steps: the end of every active segment but the last.
 pub fn boundaries(seg: &Segmentation, steps: usize) -> Vec<f64> {
     let n = seg.segments.len();

@@ -6,7 +6,8 @@
 //! expands it into jobs, [`run`] executes them through an [`executor::Executor`]
 //! with [`lock`]s and [`atomic`] writes, stops cleanly on a signal
 //! ([`interrupt`]) and marks unfinished jobs ([`status`]), [`record`] writes `job.yaml`,
-//! [`hashes`] keeps `SHA256SUMS`, [`rerun`] reproduces stored jobs, [`distribution`]
+//! [`hashes`] keeps `SHA256SUMS`, [`rerun`] reproduces stored jobs, [`rescore`]
+//! adds scores introduced after a job finished, [`distribution`]
 //! compares seeds across numeric platforms, and
 //! [`slurm`] plans a spec's jobs as Slurm job arrays.
 //! `docs/harness.md` describes the spec format and the results layout.
@@ -23,6 +24,7 @@ pub mod plan;
 pub mod progress;
 pub mod record;
 pub mod rerun;
+pub mod rescore;
 pub mod run;
 pub mod slurm;
 pub mod spec;

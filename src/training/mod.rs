@@ -9,7 +9,7 @@
 
 mod checkpoint;
 mod guard;
-mod outputs;
+pub(crate) mod outputs;
 pub mod step;
 
 use std::path::Path;
@@ -263,13 +263,26 @@ pub fn train(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
     pool.install(|| match cfg.method {
         Method::Skid => {
             train_single_threaded(cfg, opts)?;
-            match crate::apply::whole::score_run(cfg, opts.out_dir)? {
-                Some(scores) => outputs::add_whole(opts.out_dir, scores),
-                None => Ok(()),
+            if let Some(scores) = crate::apply::whole::score_run(cfg, opts.out_dir)? {
+                outputs::add_whole(opts.out_dir, scores)?;
             }
+            add_rest_aware(cfg, opts.out_dir)
         }
         Method::VelocityMinima | Method::ArHmm => run_peer(cfg, opts),
     })
+}
+
+/// Adds the rest-aware boundary score to a finished SKID run in `dir` whose
+/// data know their rests (`crate::apply::rests`); other runs are left as they are.
+pub fn add_rest_aware(cfg: &RunConfig, dir: &std::path::Path) -> Result<()> {
+    if !crate::apply::rests::has_rests(cfg) {
+        return Ok(());
+    }
+    let stored = outputs::read_summary(dir)?.last.boundary_f1;
+    match crate::apply::rests::score_run(cfg, dir, stored)? {
+        Some(score) => outputs::add_rest_aware(dir, score),
+        None => Ok(()),
+    }
 }
 
 /// A peer method: fit, segment and evaluate in one go (no checkpoints: a
@@ -279,6 +292,9 @@ fn run_peer(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
         .with_context(|| format!("creating output folder {}", opts.out_dir.display()))?;
     let run = crate::peers::run(cfg)?;
     outputs::write_peer(opts.out_dir, cfg, &run)?;
+    if let Some(score) = crate::evaluation::rest_aware(&run.eval.segmentations, &run.data) {
+        outputs::add_rest_aware(opts.out_dir, score)?;
+    }
     if let Some(recs) = crate::apply::whole::recordings_of(cfg)? {
         let scores = crate::apply::whole::score_recordings(
             &run.segmenter,

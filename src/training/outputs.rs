@@ -92,17 +92,38 @@ pub struct Summary {
     /// whole recordings, segmented by streaming (`crate::apply::whole`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub whole: Option<crate::apply::score::Scores>,
+    /// On data with rests between movements (the stand-ins): the rest-aware
+    /// boundary score of the final test model on the test set
+    /// (`crate::apply::rests`, issue 19).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rest_aware: Option<crate::evaluation::metrics::BoundaryScore>,
 }
 
 /// Adds the whole-recording scores to the `summary.json` of `dir`.
 pub fn add_whole(dir: &Path, scores: crate::apply::score::Scores) -> Result<()> {
+    update_summary(dir, |s| s.whole = Some(scores))
+}
+
+/// Adds the rest-aware boundary score to the `summary.json` of `dir`.
+pub fn add_rest_aware(dir: &Path, score: crate::evaluation::metrics::BoundaryScore) -> Result<()> {
+    update_summary(dir, |s| s.rest_aware = Some(score))
+}
+
+/// The `summary.json` of `dir`, parsed.
+pub fn read_summary(dir: &Path) -> Result<Summary> {
     let path = dir.join("summary.json");
     let text =
         std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-    let mut summary: Summary =
-        serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
-    summary.whole = Some(scores);
-    write_atomic(&path, serde_json::to_string_pretty(&summary)?.as_bytes())
+    serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
+}
+
+fn update_summary(dir: &Path, change: impl FnOnce(&mut Summary)) -> Result<()> {
+    let mut summary = read_summary(dir)?;
+    change(&mut summary);
+    write_atomic(
+        &dir.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )
 }
 
 /// Where a result came from: the compact part of [`crate::provenance::Provenance`]
@@ -188,6 +209,7 @@ fn write_run(
         best: best.into(),
         restarts,
         whole: None,
+        rest_aware: None,
     };
     write_atomic(&dir.join("curve.csv"), curve_csv(curve).as_bytes())?;
     write_atomic(&dir.join(params.0), params.1)?;
