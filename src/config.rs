@@ -71,6 +71,32 @@ pub struct ModelConfig {
     /// while it is the paper's reading, so job ids stay as they were.
     #[serde(skip_serializing_if = "Conditioning::is_paper")]
     pub conditioning: Conditioning,
+    /// How z_s is drawn in training. Left out of the serialised config while
+    /// it is the paper's reading (`relaxed`), so job ids stay as they were.
+    #[serde(skip_serializing_if = "SkillSample::is_paper")]
+    pub skill_sample: SkillSample,
+}
+
+/// How a training pass draws the skill z_s (paper Sec. II-A: Gumbel-softmax).
+/// docs/model.md, "Straight-through skills", has the reason and the runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SkillSample {
+    /// The paper: the relaxed Gumbel-softmax sample at temperature omega, so
+    /// the decoder may read a mixture of skills (the paper's "Limitations").
+    #[default]
+    Relaxed,
+    /// The one-hot of the relaxed sample's argmax in the forward pass, the
+    /// relaxed sample's gradient in the backward pass (straight-through
+    /// Gumbel-softmax, Jang et al. 2017): the decoder reads one skill, as the
+    /// test model does. Not the paper's.
+    StraightThrough,
+}
+
+impl SkillSample {
+    pub fn is_paper(&self) -> bool {
+        *self == Self::Relaxed
+    }
 }
 
 /// Where the conditioning layer W (S × S, no bias) acts on z_s^{n-1}.
@@ -116,6 +142,7 @@ impl Default for ModelConfig {
             vae_hidden: vec![30, 15],
             t_eps: 0.85,
             conditioning: Conditioning::Encoder,
+            skill_sample: SkillSample::Relaxed,
         }
     }
 }
@@ -435,6 +462,8 @@ impl RunConfig {
             serde_json::to_value(&self.train.phases).expect("phases serialise to JSON");
         v["model"]["conditioning"] =
             serde_json::to_value(self.model.conditioning).expect("Conditioning serialises to JSON");
+        v["model"]["skill_sample"] =
+            serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
         v["method"] = serde_json::to_value(self.method).expect("Method serialises to JSON");
         v["peers"] = serde_json::to_value(&self.peers).expect("PeersConfig serialises to JSON");
         v
@@ -768,12 +797,14 @@ mod tests {
         assert!(plain["train"].get("ema").is_none());
         assert!(plain["train"].get("restarts").is_none());
         assert!(plain["model"].get("conditioning").is_none());
+        assert!(plain["model"].get("skill_sample").is_none());
         assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
         assert_eq!(full["method"], "skid");
         assert_eq!(full["peers"]["ar_hmm"]["restarts"], 5);
         assert_eq!(full["train"]["restarts"]["candidates"], 1);
         assert_eq!(full["model"]["conditioning"], "encoder");
+        assert_eq!(full["model"]["skill_sample"], "relaxed");
         let back: RunConfig = serde_json::from_value(full).unwrap();
         assert_eq!(back, c);
         let mut on = c.clone();
@@ -788,6 +819,11 @@ mod tests {
         assert_eq!(
             serde_json::to_value(&on).unwrap()["model"]["conditioning"],
             "prior"
+        );
+        on.model.skill_sample = SkillSample::StraightThrough;
+        assert_eq!(
+            serde_json::to_value(&on).unwrap()["model"]["skill_sample"],
+            "straight-through"
         );
     }
 }

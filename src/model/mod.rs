@@ -27,7 +27,7 @@ use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use crate::config::ModelConfig;
+use crate::config::{ModelConfig, SkillSample};
 use crate::objective::{kl_normal, transition_log_lik};
 use fused::{mlp, rnn_step, vae_log_lik, Dense, RnnWeights};
 use layers::{affine, values, C2, T2};
@@ -464,7 +464,17 @@ impl Skid {
                     .collect();
                 let y = ((logits + dev.tensor_from_vec(g, (m, s))) * (1.0 / *temperature))
                     .softmax::<Axis<1>>();
-                let skills = argmax_rows(&values(&y), s);
+                let y_val = values(&y);
+                let skills = argmax_rows(&y_val, s);
+                if self.cfg.skill_sample == SkillSample::StraightThrough {
+                    // y + (one-hot − y) as a constant: the one-hot forward, y's gradient back.
+                    let mut delta: Vec<f32> = y_val.iter().map(|v| -v).collect();
+                    skills
+                        .iter()
+                        .enumerate()
+                        .for_each(|(r, &j)| delta[r * s + j] += 1.0);
+                    return (y + dev.tensor_from_vec(delta, (m, s)), skills);
+                }
                 (y, skills)
             }
             Sampling::Eval => {

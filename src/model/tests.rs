@@ -121,3 +121,48 @@ fn the_prior_term_is_the_log_softmax_of_the_previous_skill_times_w() {
     assert!(v.iter().all(|x| *x <= 0.0), "{v:?}");
     assert!(v.iter().any(|x| *x < 0.0), "{v:?}");
 }
+
+/// `model.skill_sample: straight-through` (docs/model.md, "Straight-through
+/// skills"): the forward value is the one-hot of the relaxed sample's argmax,
+/// the gradient into the logits is the relaxed sample's, to the bit.
+#[test]
+fn straight_through_skills_are_one_hot_forward_and_relaxed_backward() {
+    let dev = Cpu::default();
+    let (m, s) = (6, 4);
+    let logits: Vec<f32> = {
+        let mut rng = Pcg64::seed_from_u64(9);
+        (0..m * s).map(|_| rng.gen_range(-2.0..2.0)).collect()
+    };
+    let weights = dev.tensor_from_vec((0..m * s).map(|i| (i % 7) as f32 - 3.0).collect(), (m, s));
+    let draw = |sample: crate::config::SkillSample| {
+        let mut skid = model(Conditioning::Encoder);
+        skid.cfg.skill_sample = sample;
+        let l = dev.tensor_from_vec(logits.clone(), (m, s));
+        let mut rng = Pcg64::seed_from_u64(4);
+        let mut sampling = Sampling::Train {
+            k: 1,
+            temperature: 0.5,
+            rng: &mut rng,
+        };
+        let (zs, skills) = skid.sample_skill(l.retaped::<layers::Tape>(), &mut sampling, &dev);
+        let z = zs.as_vec();
+        let g = (zs * weights.clone()).sum().backward();
+        (z, skills, g.get(&l).as_vec())
+    };
+    let (soft, skills, g_soft) = draw(crate::config::SkillSample::Relaxed);
+    let (hard, skills_st, g_hard) = draw(crate::config::SkillSample::StraightThrough);
+    assert_eq!(skills, skills_st);
+    assert!(soft.iter().any(|&v| v > 0.01 && v < 0.99), "{soft:?}");
+    for (r, &j) in skills.iter().enumerate() {
+        for c in 0..s {
+            let want = if c == j { 1.0 } else { 0.0 };
+            assert!(
+                (hard[r * s + c] - want).abs() < 1e-6,
+                "row {r}: {:?}",
+                &hard[r * s..(r + 1) * s]
+            );
+        }
+    }
+    assert_eq!(g_soft, g_hard);
+    assert!(g_soft.iter().any(|&g| g != 0.0));
+}
