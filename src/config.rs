@@ -194,6 +194,15 @@ pub struct TrainConfig {
     /// from the start. Left out of the serialised config while empty.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub phases: Vec<DataPhase>,
+    /// Model selection without labels (issue 19, "overfitting"): this many
+    /// training trajectories, spread evenly, are held out of the gradient
+    /// steps; every evaluation also scores the test model's log-likelihood on
+    /// them (`validation_ll` in curve.csv), and the run reports the evaluation
+    /// where it was highest as `selected` beside `final`. Never the test set.
+    /// 0 (off) is left out of the serialised config. Not in the paper:
+    /// docs/model.md, "Selected model".
+    #[serde(skip_serializing_if = "is_zero_count")]
+    pub validation: usize,
 }
 
 /// One phase of a data schedule (continuous learning, Sec. III-C): from
@@ -261,6 +270,13 @@ fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
             "list the skill ids this phase shows",
         ));
     }
+    if t.validation > 0 {
+        return Err(bad(
+            "train.validation",
+            t.validation,
+            "a validation split is not made with train.phases (each phase trains on its own subset); use 0",
+        ));
+    }
     let first_end = starts.get(1).copied().unwrap_or(t.iterations);
     if !t.restarts.is_off() && t.restarts.iterations > first_end {
         return Err(bad(
@@ -274,6 +290,10 @@ fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
 
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
+}
+
+fn is_zero_count(v: &usize) -> bool {
+    *v == 0
 }
 
 impl Default for TrainConfig {
@@ -299,6 +319,7 @@ impl Default for TrainConfig {
             ema: 0.0,
             restarts: Restarts::default(),
             phases: Vec::new(),
+            validation: 0,
         }
     }
 }
@@ -462,6 +483,7 @@ impl RunConfig {
             serde_json::to_value(&self.train.phases).expect("phases serialise to JSON");
         v["model"]["conditioning"] =
             serde_json::to_value(self.model.conditioning).expect("Conditioning serialises to JSON");
+        v["train"]["validation"] = serde_json::json!(self.train.validation);
         v["model"]["skill_sample"] =
             serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
         v["method"] = serde_json::to_value(self.method).expect("Method serialises to JSON");
@@ -787,6 +809,18 @@ mod tests {
             Some("train.restarts")
         );
         assert_eq!(field(|t| t.restarts.candidates = 3), None);
+        assert_eq!(field(|t| t.validation = 1000), None);
+        assert_eq!(
+            field(|t| {
+                t.validation = 1000;
+                t.phases = vec![DataPhase {
+                    start: 0,
+                    skills: vec![0],
+                }];
+            })
+            .as_deref(),
+            Some("train.validation")
+        );
     }
 
     #[test]
@@ -798,6 +832,7 @@ mod tests {
         assert!(plain["train"].get("restarts").is_none());
         assert!(plain["model"].get("conditioning").is_none());
         assert!(plain["model"].get("skill_sample").is_none());
+        assert!(plain["train"].get("validation").is_none());
         assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
         assert_eq!(full["method"], "skid");

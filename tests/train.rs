@@ -296,3 +296,64 @@ fn outputs_have_the_documented_columns_and_keys() {
         "6 skills x 50 steps x 1 dim"
     );
 }
+
+/// `train.validation` (issue 19): held-out training trajectories are scored at
+/// every evaluation (`validation_ll` in curve.csv), `selected` in summary.json
+/// is the evaluation where that was highest, and the split changes the run;
+/// a split that leaves nothing to train on, or one with `train.phases`, is
+/// refused before training.
+#[test]
+fn a_validation_split_selects_the_evaluation_with_the_best_held_out_likelihood() {
+    let dir = tempfile::tempdir().unwrap();
+    let plain_cfg = tiny_config(dir.path(), |_| {});
+    let plain = dir.path().join("plain");
+    train_ok(&plain_cfg, &plain);
+    let cfg = tiny_config(dir.path(), |c| c["train"]["validation"] = 60.into());
+    let out = dir.path().join("validated");
+    train_ok(&cfg, &out);
+    let curve = std::fs::read_to_string(out.join("curve.csv")).unwrap();
+    let header: Vec<&str> = curve.lines().next().unwrap().split(',').collect();
+    let col = header
+        .iter()
+        .position(|&h| h == "validation_ll")
+        .expect("validation_ll column");
+    let rows: Vec<(u64, f64)> = curve
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[0].parse().unwrap(), f[col].parse().unwrap())
+        })
+        .collect();
+    assert_eq!(rows.len(), 3, "{curve}");
+    let best = rows
+        .iter()
+        .fold(rows[0], |b, &r| if r.1 > b.1 { r } else { b });
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["selected"]["iteration"], best.0);
+    assert_eq!(summary["selected"]["validation_ll"].as_f64(), Some(best.1));
+    // Without the split: no column, no `selected`, and other training batches.
+    let plain_curve = std::fs::read_to_string(plain.join("curve.csv")).unwrap();
+    assert!(!plain_curve.contains("validation_ll"));
+    let plain_summary = std::fs::read_to_string(plain.join("summary.json")).unwrap();
+    assert!(!plain_summary.contains("\"selected\""));
+    assert_ne!(
+        plain_summary,
+        std::fs::read_to_string(out.join("summary.json")).unwrap()
+    );
+
+    let too_many = tiny_config(dir.path(), |c| c["train"]["validation"] = 100_000.into());
+    let refused = dir.path().join("refused");
+    assert_refused(
+        &[
+            "train",
+            "--config",
+            too_many.to_str().unwrap(),
+            "--out",
+            refused.to_str().unwrap(),
+        ],
+        "train.validation",
+        &refused,
+    );
+}

@@ -99,16 +99,33 @@ impl Inputs {
     /// their own set: data sets are stored grouped by skill count, so a prefix
     /// would see one count only.
     pub fn spread(&self, n: usize) -> Inputs {
+        self.rows(&self.spread_rows(n))
+    }
+
+    fn spread_rows(&self, n: usize) -> Vec<usize> {
         let n = n.min(self.n);
-        let idx: Vec<usize> = (0..n).map(|i| i * self.n / n.max(1)).collect();
-        let (x, p) = self.gather(&idx);
+        (0..n).map(|i| i * self.n / n.max(1)).collect()
+    }
+
+    /// The rows `idx`, in that order.
+    fn rows(&self, idx: &[usize]) -> Inputs {
+        let (x, p) = self.gather(idx);
         Inputs {
-            n,
+            n: idx.len(),
             steps: self.steps,
             dim: self.dim,
             x,
             p,
         }
+    }
+
+    /// The [`Inputs::spread`] of `n` rows taken out: (the other rows in order, those).
+    pub fn hold_out(&self, n: usize) -> (Inputs, Inputs) {
+        let held = self.spread_rows(n);
+        let mut is_held = vec![false; self.n];
+        held.iter().for_each(|&i| is_held[i] = true);
+        let rest: Vec<usize> = (0..self.n).filter(|&i| !is_held[i]).collect();
+        (self.rows(&rest), self.rows(&held))
     }
 
     /// The rows `idx`, as (x, p) slices copied into contiguous buffers.

@@ -107,6 +107,8 @@ pub struct Setup {
     pub vel: VelocityScale,
     /// Index of the current `train.phases` entry (0 without phases).
     pub phase: usize,
+    /// With `train.validation`: the held-out training trajectories (not in `train`).
+    pub validation: Option<Inputs>,
 }
 
 /// Training trajectories (spread over the training set) that score restarts.
@@ -120,6 +122,18 @@ impl Setup {
         let stdz = Standardizer::fit(&data);
         let (train, vel) = Inputs::new(&data.train, data.steps, data.dim, &stdz, None);
         let (test, _) = Inputs::new(&data.test, data.steps, data.dim, &stdz, Some(vel));
+        let (train, validation) = match cfg.train.validation {
+            0 => (train, None),
+            v => {
+                anyhow::ensure!(
+                    v < train.n,
+                    "train.validation: {v} held-out trajectories of {} training ones leave none to train on; use fewer (e.g. 1000)",
+                    train.n
+                );
+                let (rest, held) = train.hold_out(v);
+                (rest, Some(held))
+            }
+        };
         let mut init_rng = Pcg64::seed_from_u64(derive_seed(cfg.train.seed, 1));
         let model = Skid::new(&cfg.model, data.steps, data.dim, &mut init_rng);
         let mut setup = Self {
@@ -131,6 +145,7 @@ impl Setup {
             model,
             vel,
             phase: 0,
+            validation,
         };
         if !cfg.train.phases.is_empty() {
             setup.enter_phase(0)?;
@@ -213,6 +228,21 @@ impl Setup {
 
     pub fn priors(&self) -> Priors {
         Priors::of(&self.cfg.train)
+    }
+
+    /// The test model's log-likelihood on the held-out training trajectories
+    /// (`train.validation`); `None` without them.
+    fn validation_ll(&mut self, state: &State) -> Option<f64> {
+        let rows = self.validation.as_ref()?;
+        self.model.store = state.test_params().clone();
+        let w = self.model.tensors(&dfdx::prelude::Cpu::default());
+        Some(evaluation::log_likelihood(
+            &self.model,
+            &w,
+            rows,
+            self.cfg.train.p_sigma,
+            self.priors(),
+        ))
     }
 
     /// Scores the test model with the parameters in `state`.
@@ -456,6 +486,7 @@ fn run_until(
                 &eval.metrics,
             );
             row.shown_skills = setup.shown_skills();
+            row.validation_ll = setup.validation_ll(state);
             state.curve.push(row);
             state.window = [0.0; 4];
             // The curve so far, for anyone watching a long run; rewritten at the end.
@@ -521,6 +552,18 @@ pub fn best_and_final(curve: &[CurveRow]) -> Option<(&CurveRow, &CurveRow)> {
     Some((best, curve.last()?))
 }
 
+/// With `train.validation`: the curve row whose validation log-likelihood is
+/// highest (the first of equal ones; a NaN is never chosen).
+pub fn selected(curve: &[CurveRow]) -> Option<&CurveRow> {
+    curve
+        .iter()
+        .filter(|r| r.validation_ll.is_some_and(|v| !v.is_nan()))
+        .fold(None::<&CurveRow>, |b, r| match b {
+            Some(b) if b.validation_ll >= r.validation_ll => Some(b),
+            _ => Some(r),
+        })
+}
+
 impl CurveRow {
     fn new(iteration: u64, window: &[f64; 4], temperature: f64, m: &Metrics) -> Self {
         let n = window[3].max(1.0);
@@ -537,6 +580,7 @@ impl CurveRow {
             label_accuracy: m.label_accuracy,
             conditioning_error: m.conditioning_error,
             shown_skills: None,
+            validation_ll: None,
         }
     }
 }

@@ -47,6 +47,10 @@ pub struct CurveRow {
     /// Continuous learning: how many true skills the training data showed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shown_skills: Option<usize>,
+    /// With `train.validation`: the test model's log-likelihood on the
+    /// held-out training trajectories.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation_ll: Option<f64>,
 }
 
 /// The metrics reported for one point of the run.
@@ -60,6 +64,10 @@ pub struct Point {
     pub segment_accuracy: Option<f64>,
     pub label_accuracy: Option<f64>,
     pub conditioning_error: Option<f64>,
+    /// With `train.validation`: the test model's log-likelihood on the
+    /// held-out training trajectories.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation_ll: Option<f64>,
 }
 
 impl From<&CurveRow> for Point {
@@ -73,6 +81,7 @@ impl From<&CurveRow> for Point {
             segment_accuracy: r.segment_accuracy,
             label_accuracy: r.label_accuracy,
             conditioning_error: r.conditioning_error,
+            validation_ll: r.validation_ll,
         }
     }
 }
@@ -97,6 +106,10 @@ pub struct Summary {
     /// (`crate::apply::rests`, issue 19).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rest_aware: Option<crate::evaluation::metrics::BoundaryScore>,
+    /// With `train.validation`: the evaluation whose validation
+    /// log-likelihood was highest, the model chosen without labels (issue 19).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub selected: Option<Point>,
 }
 
 /// Adds the whole-recording scores to the `summary.json` of `dir`.
@@ -210,6 +223,7 @@ fn write_run(
         restarts,
         whole: None,
         rest_aware: None,
+        selected: super::selected(curve).map(Point::from),
     };
     write_atomic(&dir.join("curve.csv"), curve_csv(curve).as_bytes())?;
     write_atomic(&dir.join(params.0), params.1)?;
@@ -252,8 +266,10 @@ fn opt<T: std::fmt::Display>(v: &Option<T>) -> String {
 /// `curve.csv`; the `shown_skills` column appears only for continuous-learning runs.
 pub fn curve_csv(curve: &[CurveRow]) -> String {
     let phased = curve.iter().any(|r| r.shown_skills.is_some());
+    let validated = curve.iter().any(|r| r.validation_ll.is_some());
     let mut s = String::from("iteration,train_ll,test_ll,kl_d,kl_s,temperature,missed_skills,boundary_f1,segment_accuracy,label_accuracy,conditioning_error");
-    s.push_str(if phased { ",shown_skills\n" } else { "\n" });
+    s.push_str(if phased { ",shown_skills" } else { "" });
+    s.push_str(if validated { ",validation_ll\n" } else { "\n" });
     for r in curve {
         let _ = write!(
             s,
@@ -272,6 +288,9 @@ pub fn curve_csv(curve: &[CurveRow]) -> String {
         );
         if phased {
             let _ = write!(s, ",{}", opt(&r.shown_skills));
+        }
+        if validated {
+            let _ = write!(s, ",{}", opt(&r.validation_ll));
         }
         s.push('\n');
     }
