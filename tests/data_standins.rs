@@ -342,3 +342,57 @@ fn a_zero_held_out_count_takes_the_test_set_from_the_training_recordings() {
         );
     }
 }
+
+/// Issue 19: the stand-ins' ground truth keeps the rest around each boundary,
+/// and it is where the hand holds still: inside the rests the hand moves far
+/// less per step than outside them. Synthetic data know no rests.
+#[test]
+fn stand_in_rests_hold_their_boundaries_and_the_hand_is_still_in_them() {
+    for name in ["hri-2d-standin", "teaching-2d-standin"] {
+        let mut cfg = small(name);
+        if let DataSource::HriStandin(h) = &mut cfg.source {
+            (h.augmentation_std, h.human.tracking_std) = (0.0, 0.0);
+        }
+        if let DataSource::TeachingStandin(t) = &mut cfg.source {
+            (t.augmentation_std, t.human.tracking_std) = (0.0, 0.0);
+        }
+        let data = generate(&cfg).unwrap();
+        let (mut still, mut moving) = ((0.0, 0usize), (0.0, 0usize));
+        for t in data.test.iter().take(100) {
+            let gt = t.truth.as_ref().unwrap();
+            let rests = gt.rests.as_ref().expect("stand-ins know their rests");
+            assert_eq!(rests.len(), gt.boundaries.len(), "{name}");
+            for (&[lo, hi], &b) in rests.iter().zip(&gt.boundaries) {
+                assert!(
+                    lo <= b && b <= hi && hi < data.steps,
+                    "{name}: {lo} {b} {hi}"
+                );
+            }
+            assert!(
+                rests.windows(2).all(|w| w[0][1] < w[1][0]),
+                "{name}: {rests:?}"
+            );
+            let d = data.dim;
+            for s in 1..data.steps {
+                let step: f64 = (0..d)
+                    .map(|k| (t.values[s * d + k] - t.values[(s - 1) * d + k]) as f64)
+                    .map(|v| v * v)
+                    .sum::<f64>()
+                    .sqrt();
+                // Strictly inside a rest (one step of rounding each side).
+                let inside = rests.iter().any(|&[lo, hi]| s > lo + 1 && s + 1 < hi);
+                let acc = if inside { &mut still } else { &mut moving };
+                acc.0 += step;
+                acc.1 += 1;
+            }
+        }
+        let (v_still, v_moving) = (still.0 / still.1 as f64, moving.0 / moving.1 as f64);
+        assert!(still.1 > 1000, "{name}: {} steps inside rests", still.1);
+        assert!(v_still < 0.01 * v_moving, "{name}: {v_still} vs {v_moving}");
+    }
+    let synthetic = generate(&small("synthetic-1d")).unwrap();
+    assert!(synthetic
+        .test
+        .iter()
+        .all(|t| t.truth.as_ref().unwrap().rests.is_none()));
+}
