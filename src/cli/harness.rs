@@ -33,6 +33,24 @@ pub enum HarnessCommand {
     /// Add scores introduced after a spec's jobs finished (the rest-aware
     /// boundary F1 on the stand-ins) to their summary.json and SHA256SUMS.
     Rescore(RescoreArgs),
+    /// Print the median [IQR] over seeds of runs.csv columns as markdown rows
+    /// (the tables of docs/reproduction.md).
+    Summarize(SummarizeArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SummarizeArgs {
+    /// The experiment spec whose results/<spec>/runs.csv is read (collect it first).
+    pub spec: PathBuf,
+    /// The runs.csv columns, comma-separated, e.g. final.boundary_f1,rest_aware.f1.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub columns: Vec<String>,
+    /// One row per value of this column (e.g. method, model.skills) instead of one for all.
+    #[arg(long, value_name = "COLUMN")]
+    pub by: Option<String>,
+    /// The results folder.
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    pub results: PathBuf,
 }
 
 #[derive(clap::Args, Debug)]
@@ -182,6 +200,7 @@ pub fn run(cmd: HarnessCommand) -> anyhow::Result<()> {
         HarnessCommand::Slurm(a) => slurm::plan(&a),
         HarnessCommand::RunOne(a) => slurm::run_one(&a),
         HarnessCommand::Rescore(a) => rescore(&a),
+        HarnessCommand::Summarize(a) => summarize(&a),
     }
 }
 
@@ -320,6 +339,25 @@ fn collect(a: &CollectArgs) -> anyhow::Result<()> {
     written
 }
 
+/// `skid summarize`: markdown rows of median [IQR] from a collected runs.csv.
+fn summarize(a: &SummarizeArgs) -> anyhow::Result<()> {
+    let plan = load_plan(&a.spec, &PlanOptions::default())?;
+    let path = a.results.join(&plan.spec).join("runs.csv");
+    if !path.is_file() {
+        bail!(
+            "{} does not exist: run `skid collect {}` first",
+            path.display(),
+            a.spec.display()
+        );
+    }
+    let df = tables::read_csv(&path)?;
+    let columns: Vec<&str> = a.columns.iter().map(String::as_str).collect();
+    let md = tables::summary::markdown(&df, a.by.as_deref(), &plan.spec, &columns)
+        .with_context(|| format!("summarising {}", path.display()))?;
+    print!("{md}");
+    Ok(())
+}
+
 /// `skid rescore`: the missing scores added job by job, then the tables again.
 fn rescore(a: &RescoreArgs) -> anyhow::Result<()> {
     let plan = load_plan(&a.spec, &plan_options(&a.select, None))?;
@@ -426,7 +464,9 @@ impl HarnessCommand {
         match self {
             HarnessCommand::Run(_) | HarnessCommand::RunOne(_) | HarnessCommand::Rescore(_) => true,
             HarnessCommand::Verify(a) => a.rerun.is_some(),
-            HarnessCommand::Collect(_) | HarnessCommand::Slurm(_) => false,
+            HarnessCommand::Collect(_)
+            | HarnessCommand::Slurm(_)
+            | HarnessCommand::Summarize(_) => false,
         }
     }
 }

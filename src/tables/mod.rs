@@ -8,11 +8,13 @@
 //!   columns, then the columns of the job's `curve.csv`.
 //!
 //! Rows are sorted stably by the sweep columns, then `seed_index` (then
-//! `iteration`). [`bands`] gives the median and quantile bands of Fig. 5.
+//! `iteration`). [`bands`] gives the median and quantile bands of Fig. 5,
+//! [`summary`] the median [IQR] rows of docs/reproduction.md (`skid summarize`).
 
 mod bands;
 mod columns;
 mod merge;
+pub mod summary;
 
 use std::path::{Path, PathBuf};
 
