@@ -4,7 +4,7 @@
 # some experiments (especially in the 2D HRI setting)", against the mixed skills
 # the stored runs show (docs/reproduction.md, "Human-motion claims"), at the
 # risk of composite or "holding" skills. Everything else unchanged.
-description: 2-D HRI stand-in with S = 8 and 10 (Table I: 6), 5 runs each (issue 19, mixed skills).
+description: "2-D HRI stand-in with S = 8 and 10 (Table I: 6), 5 runs each (issue 19, mixed skills)."
 dataset: hri-2d-standin
 seeds: 5
 eval_every: 500
