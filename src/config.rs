@@ -224,6 +224,14 @@ pub struct DataPhase {
 pub struct Restarts {
     pub candidates: usize,
     pub iterations: u64,
+    /// Also at every phase change of `train.phases` (issue 19, continuous
+    /// learning): candidate 0 continues as it is, candidate c >= 1 with its
+    /// skill library (encoder, decoder, conditioning layer) drawn afresh; each
+    /// trains `iterations` steps on the new phase's data, scored on the new
+    /// phase's training trajectories. Not in the paper; left out of the
+    /// serialised config while off. docs/model.md, "Continuous learning".
+    #[serde(skip_serializing_if = "is_false")]
+    pub at_phases: bool,
 }
 
 impl Default for Restarts {
@@ -231,8 +239,13 @@ impl Default for Restarts {
         Self {
             candidates: 1,
             iterations: 1000,
+            at_phases: false,
         }
     }
+}
+
+fn is_false(v: &bool) -> bool {
+    !*v
 }
 
 impl Restarts {
@@ -240,9 +253,19 @@ impl Restarts {
         self.candidates <= 1
     }
 
-    /// Iterations trained by the candidates that are dropped.
+    /// Iterations trained by the candidates that are dropped at the start
+    /// (at each phase change too, see [`Restarts::at_phases`]: [`Restarts::phase_extra`]).
     pub fn extra_iterations(&self) -> u64 {
         self.candidates.saturating_sub(1) as u64 * self.iterations
+    }
+
+    /// Iterations of the dropped candidates over `phase_changes` phase changes.
+    pub fn phase_extra(&self, phase_changes: usize) -> u64 {
+        if self.at_phases {
+            self.extra_iterations() * phase_changes as u64
+        } else {
+            0
+        }
     }
 }
 
@@ -276,6 +299,21 @@ fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
             t.validation,
             "a validation split is not made with train.phases (each phase trains on its own subset); use 0",
         ));
+    }
+    if t.restarts.at_phases {
+        let ends = starts.iter().skip(2).copied().chain([t.iterations]);
+        let short = starts
+            .iter()
+            .skip(1)
+            .zip(ends)
+            .find(|(s, e)| e - *s < t.restarts.iterations);
+        if t.restarts.is_off() || short.is_some() {
+            return Err(bad(
+                "train.restarts.at_phases",
+                true,
+                "needs candidates >= 2 and every later phase at least train.restarts.iterations long",
+            ));
+        }
     }
     let first_end = starts.get(1).copied().unwrap_or(t.iterations);
     if !t.restarts.is_off() && t.restarts.iterations > first_end {
@@ -479,6 +517,7 @@ impl RunConfig {
         v["train"]["ema"] = serde_json::json!(self.train.ema);
         v["train"]["restarts"] =
             serde_json::to_value(self.train.restarts).expect("Restarts serialise to JSON");
+        v["train"]["restarts"]["at_phases"] = serde_json::json!(self.train.restarts.at_phases);
         v["train"]["phases"] =
             serde_json::to_value(&self.train.phases).expect("phases serialise to JSON");
         v["model"]["conditioning"] =
@@ -632,6 +671,13 @@ impl RunConfig {
                 "train.restarts",
                 format!("{{candidates: {}, iterations: {}}}", r.candidates, r.iterations),
                 "give >= 1 candidates (1 = no restarts), each trained >= 1 and fewer than train.iterations steps",
+            ));
+        }
+        if r.at_phases && t.phases.is_empty() {
+            return Err(bad(
+                "train.restarts.at_phases",
+                true,
+                "restarts at phase changes need train.phases; use false",
             ));
         }
         validate_phases(t)?;
@@ -803,12 +849,46 @@ mod tests {
         assert_eq!(
             field(|t| t.restarts = Restarts {
                 candidates: 3,
-                iterations: 30_000
+                iterations: 30_000,
+                at_phases: false,
             })
             .as_deref(),
             Some("train.restarts")
         );
         assert_eq!(field(|t| t.restarts.candidates = 3), None);
+        let phased = |at: bool, candidates: usize| {
+            move |t: &mut TrainConfig| {
+                t.restarts = Restarts {
+                    candidates,
+                    iterations: 1000,
+                    at_phases: at,
+                };
+                t.phases = vec![
+                    DataPhase {
+                        start: 0,
+                        skills: vec![0],
+                    },
+                    DataPhase {
+                        start: 3000,
+                        skills: vec![0, 1],
+                    },
+                ];
+            }
+        };
+        let check = |edit: &dyn Fn(&mut TrainConfig)| {
+            let mut c = RunConfig::preset("synthetic-1d").unwrap();
+            edit(&mut c.train);
+            c.validate().err().map(|e| e.field)
+        };
+        assert_eq!(check(&phased(true, 3)), None);
+        assert_eq!(
+            check(&phased(true, 1)).as_deref(),
+            Some("train.restarts.at_phases")
+        );
+        assert_eq!(
+            field(|t| t.restarts.at_phases = true).as_deref(),
+            Some("train.restarts.at_phases")
+        );
         assert_eq!(field(|t| t.validation = 1000), None);
         assert_eq!(
             field(|t| {
@@ -838,6 +918,7 @@ mod tests {
         assert_eq!(full["method"], "skid");
         assert_eq!(full["peers"]["ar_hmm"]["restarts"], 5);
         assert_eq!(full["train"]["restarts"]["candidates"], 1);
+        assert_eq!(full["train"]["restarts"]["at_phases"], false);
         assert_eq!(full["model"]["conditioning"], "encoder");
         assert_eq!(full["model"]["skill_sample"], "relaxed");
         let back: RunConfig = serde_json::from_value(full).unwrap();

@@ -357,3 +357,59 @@ fn a_validation_split_selects_the_evaluation_with_the_best_held_out_likelihood()
         &refused,
     );
 }
+
+/// `train.restarts.at_phases` (issue 19, continuous learning): at each phase
+/// change the candidates (one as it was, the others with a fresh skill
+/// library) train on the new phase's data and the best continues; the record
+/// of each change is in summary.json, and the run repeats byte for byte.
+#[test]
+fn restarts_at_phase_changes_pick_a_candidate_per_change_and_repeat_exactly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tiny_config(tmp.path(), |c| {
+        c["train"]["phases"] = serde_json::json!([
+            {"start": 0, "skills": [0, 2]},
+            {"start": 8, "skills": [0, 2, 3, 5]},
+            {"start": 16, "skills": [0, 1, 2, 3, 4, 5]}
+        ]);
+        c["train"]["temperature"]["iterations"] = 24.into();
+        c["train"]["restarts"] =
+            serde_json::json!({"candidates": 3, "iterations": 4, "at_phases": true});
+    });
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let log = train_ok(&cfg, &a);
+    train_ok(&cfg, &b);
+    assert!(
+        log.contains("phase 1 restarts: candidate") && log.contains("phase 2 restarts"),
+        "{log}"
+    );
+    let text = std::fs::read_to_string(a.join("summary.json")).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let records = summary["phase_restarts"]
+        .as_array()
+        .expect("phase_restarts");
+    assert_eq!(records.len(), 2);
+    for r in records {
+        assert_eq!(r["scores"].as_array().unwrap().len(), 3);
+        assert!(r["chosen"].as_u64().unwrap() < 3);
+    }
+    // The curve keeps one row per evaluation of the kept candidates: 8, 16, 24.
+    let curve = std::fs::read_to_string(a.join("curve.csv")).unwrap();
+    let its: Vec<&str> = curve
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(its, ["8", "16", "24"]);
+    for f in [
+        "summary.json",
+        "curve.csv",
+        "params.safetensors",
+        "library.csv",
+    ] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+}

@@ -212,6 +212,25 @@ impl Skid {
         }
     }
 
+    /// Draws the skill library (encoder, decoder and conditioning layer) afresh
+    /// from `rng`, as [`Skid::new`] draws it; the inference RNN and its output
+    /// layer keep their values. Returns the indices of the parameters drawn.
+    pub fn fresh_library(&mut self, rng: &mut impl Rng) -> Vec<usize> {
+        let fresh = Skid::new(&self.cfg, self.steps, self.dim, rng);
+        let library = |name: &str| {
+            ["enc.", "dec.", "cond."]
+                .iter()
+                .any(|p| name.starts_with(p))
+        };
+        let drawn: Vec<usize> = (0..self.store.params.len())
+            .filter(|&i| library(&self.store.params[i].name))
+            .collect();
+        for &i in &drawn {
+            self.store.params[i] = fresh.store.params[i].clone();
+        }
+        drawn
+    }
+
     fn dims(&self) -> Dims {
         Dims {
             steps: self.steps,

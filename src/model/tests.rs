@@ -166,3 +166,25 @@ fn straight_through_skills_are_one_hot_forward_and_relaxed_backward() {
     assert_eq!(g_soft, g_hard);
     assert!(g_soft.iter().any(|&g| g != 0.0));
 }
+
+/// `fresh_library` (restarts at phase changes): the encoder, decoder and
+/// conditioning layer are drawn again, the inference RNN and its output layer
+/// keep every value.
+#[test]
+fn a_fresh_library_redraws_only_the_skill_vae_and_the_conditioning() {
+    let mut skid = model(Conditioning::Encoder);
+    let before = skid.store.clone();
+    let drawn = skid.fresh_library(&mut Pcg64::seed_from_u64(77));
+    for (i, (old, new)) in before.params.iter().zip(&skid.store.params).enumerate() {
+        let library = ["enc.", "dec.", "cond."]
+            .iter()
+            .any(|p| old.name.starts_with(p));
+        assert_eq!(drawn.contains(&i), library, "{}", old.name);
+        if library {
+            assert_ne!(old.data, new.data, "{}", old.name);
+        } else {
+            assert_eq!(old.data, new.data, "{}", old.name);
+        }
+    }
+    assert!(drawn.len() >= 10, "{drawn:?}");
+}

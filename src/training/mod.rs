@@ -64,6 +64,9 @@ pub struct State {
     /// Which restart candidate this run continues (`train.restarts`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub restarts: Option<RestartRecord>,
+    /// With `train.restarts.at_phases`: the candidates of each phase change.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub phase_restarts: Vec<RestartRecord>,
 }
 
 /// The restart candidates' scores (test-model log-likelihood on the scoring
@@ -177,6 +180,7 @@ impl Setup {
             window: [0.0; 4],
             ema: None,
             restarts: None,
+            phase_restarts: Vec::new(),
         })
     }
 
@@ -363,7 +367,7 @@ fn train_single_threaded(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
     };
     let t = &cfg.train;
     let r = t.restarts;
-    let extra = r.extra_iterations();
+    let extra = r.extra_iterations() + r.phase_extra(t.phases.len().saturating_sub(1));
     let mut state = match resumed {
         Some(state) => state,
         None if r.is_off() => fresh,
@@ -432,6 +436,70 @@ fn pick_restart(
     Ok(state)
 }
 
+/// `train.restarts.at_phases`: at the change to phase `k`, candidate 0 is
+/// `state` as it is, candidate c >= 1 the same with its skill library drawn
+/// afresh (its Adam moments and average reset), each with its own batches and
+/// noise; each trains `restarts.iterations` steps on the new phase's data and
+/// the one whose test model explains the new phase's scoring trajectories best
+/// continues (docs/model.md, "Continuous learning").
+fn restart_at_phase(
+    setup: &mut Setup,
+    state: State,
+    k: usize,
+    opts: &RunOptions,
+    phase: Phase,
+) -> Result<State> {
+    let r = setup.cfg.train.restarts;
+    let seed = setup.cfg.train.seed;
+    let until = state.iteration + r.iterations;
+    let mut best: Option<(f64, usize, State)> = None;
+    let mut scores = Vec::with_capacity(r.candidates);
+    for c in 0..r.candidates {
+        let mut cand = state.clone();
+        if c > 0 {
+            let stream = |s: u64| derive_seed(seed, 4096 + 64 * k as u64 + 4 * c as u64 + s);
+            setup.model.store = std::mem::take(&mut cand.params);
+            let drawn = setup
+                .model
+                .fresh_library(&mut Pcg64::seed_from_u64(stream(0)));
+            cand.params = std::mem::take(&mut setup.model.store);
+            for &i in &drawn {
+                cand.optimiser.m[i].iter_mut().for_each(|v| *v = 0.0);
+                cand.optimiser.v[i].iter_mut().for_each(|v| *v = 0.0);
+                if let Some(avg) = &mut cand.ema {
+                    avg.params[i] = cand.params.params[i].clone();
+                }
+            }
+            cand.rng = Pcg64::seed_from_u64(stream(1));
+            cand.batcher = Batcher::new(setup.train.n, setup.cfg.train.batch, stream(2))?.state();
+        }
+        let inner = Phase {
+            checkpoints: false,
+            ..phase
+        };
+        run_until(setup, &mut cand, until, opts, inner)
+            .with_context(|| format!("phase {k} restart candidate {c}"))?;
+        let score = Some(setup.restart_score(&cand)).filter(|s| !s.is_nan());
+        let score = score.unwrap_or(f64::NEG_INFINITY);
+        scores.push(score);
+        if best.as_ref().map_or(true, |(b, _, _)| score > *b) {
+            best = Some((score, c, cand));
+        }
+    }
+    let (_, chosen, mut kept) = best.expect("at least one candidate");
+    eprintln!(
+        "phase {k} restarts: candidate {chosen} of {} continues (scores {})",
+        r.candidates,
+        scores
+            .iter()
+            .map(|s| format!("{s:.1}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    kept.phase_restarts.push(RestartRecord { scores, chosen });
+    Ok(kept)
+}
+
 /// The training loop from `state.iteration` to `until`: forward, backward,
 /// update, and every `eval_every` iterations an evaluation appended to the curve.
 fn run_until(
@@ -457,6 +525,12 @@ fn run_until(
             outputs::write_phase(opts.out_dir, setup.phase, setup, &eval)?;
             setup.enter_phase(k)?;
             batcher = Batcher::new(setup.train.n, t.batch, derive_seed(t.seed, 1000 + k as u64))?;
+            if t.restarts.at_phases {
+                state.batcher = batcher.state();
+                *state = restart_at_phase(setup, state.clone(), k, opts, phase)?;
+                batcher = Batcher::restore(state.batcher.clone())?;
+                continue;
+            }
         }
         // Forward, backward, update.
         let idx = batcher.next_batch().to_vec();

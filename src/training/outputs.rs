@@ -110,6 +110,10 @@ pub struct Summary {
     /// log-likelihood was highest, the model chosen without labels (issue 19).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub selected: Option<Point>,
+    /// With `train.restarts.at_phases`: each phase change's candidates' scores
+    /// and the one kept.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub phase_restarts: Vec<super::RestartRecord>,
 }
 
 /// Adds the whole-recording scores to the `summary.json` of `dir`.
@@ -179,7 +183,11 @@ pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) ->
         ("params.safetensors", &state.test_params().to_safetensors()),
         state.restarts.clone(),
         eval,
-    )
+    )?;
+    if state.phase_restarts.is_empty() {
+        return Ok(());
+    }
+    update_summary(dir, |s| s.phase_restarts = state.phase_restarts.clone())
 }
 
 /// The outputs of a run of a peer method (`crate::peers`): the same files as
@@ -224,6 +232,7 @@ fn write_run(
         whole: None,
         rest_aware: None,
         selected: super::selected(curve).map(Point::from),
+        phase_restarts: Vec::new(),
     };
     write_atomic(&dir.join("curve.csv"), curve_csv(curve).as_bytes())?;
     write_atomic(&dir.join(params.0), params.1)?;
