@@ -390,6 +390,48 @@ fn train_single_threaded(cfg: &RunConfig, opts: &RunOptions) -> Result<()> {
     outputs::write_all(opts.out_dir, &setup, &state, &eval)
 }
 
+/// The candidates of a restart, scored as they finish; the best is kept.
+struct Contest {
+    scores: Vec<f64>,
+    best: Option<(f64, usize, State)>,
+}
+
+impl Contest {
+    fn new(candidates: usize) -> Self {
+        Self {
+            scores: Vec::with_capacity(candidates),
+            best: None,
+        }
+    }
+
+    /// Scores candidate `c` by its test model on the scoring trajectories; a
+    /// candidate whose likelihood is not a number ranks last.
+    fn enter(&mut self, setup: &mut Setup, c: usize, state: State) {
+        let score = Some(setup.restart_score(&state)).filter(|s| !s.is_nan());
+        let score = score.unwrap_or(f64::NEG_INFINITY);
+        self.scores.push(score);
+        if self.best.as_ref().map_or(true, |(b, _, _)| score > *b) {
+            self.best = Some((score, c, state));
+        }
+    }
+
+    /// The kept candidate and the record, said on stderr after `what`.
+    fn winner(self, what: &str) -> (State, RestartRecord) {
+        let (_, chosen, state) = self.best.expect("at least one candidate");
+        eprintln!(
+            "{what}: candidate {chosen} of {} continues (scores {})",
+            self.scores.len(),
+            self.scores
+                .iter()
+                .map(|s| format!("{s:.1}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let scores = self.scores;
+        (state, RestartRecord { scores, chosen })
+    }
+}
+
 /// Trains each restart candidate for `iterations` steps and returns the one
 /// whose test model explains the scoring trajectories best (docs/model.md, "Restarts").
 fn pick_restart(
@@ -400,8 +442,7 @@ fn pick_restart(
     opts: &RunOptions,
 ) -> Result<State> {
     let total = setup.cfg.train.iterations + setup.cfg.train.restarts.extra_iterations();
-    let mut best: Option<(f64, usize, State)> = None;
-    let mut scores = Vec::with_capacity(candidates);
+    let mut contest = Contest::new(candidates);
     let mut next = Some(first);
     for c in 0..candidates as u64 {
         let mut state = match next.take() {
@@ -415,24 +456,10 @@ fn pick_restart(
         };
         run_until(setup, &mut state, iterations, opts, phase)
             .with_context(|| format!("restart candidate {c}"))?;
-        // A candidate whose likelihood is not a number ranks last.
-        let score = Some(setup.restart_score(&state)).filter(|s| !s.is_nan());
-        let score = score.unwrap_or(f64::NEG_INFINITY);
-        scores.push(score);
-        if best.as_ref().map_or(true, |(b, _, _)| score > *b) {
-            best = Some((score, c as usize, state));
-        }
+        contest.enter(setup, c as usize, state);
     }
-    let (_, chosen, mut state) = best.expect("at least one candidate");
-    eprintln!(
-        "restarts: candidate {chosen} of {candidates} continues (scores {})",
-        scores
-            .iter()
-            .map(|s| format!("{s:.1}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    state.restarts = Some(RestartRecord { scores, chosen });
+    let (mut state, record) = contest.winner("restarts");
+    state.restarts = Some(record);
     Ok(state)
 }
 
@@ -452,8 +479,7 @@ fn restart_at_phase(
     let r = setup.cfg.train.restarts;
     let seed = setup.cfg.train.seed;
     let until = state.iteration + r.iterations;
-    let mut best: Option<(f64, usize, State)> = None;
-    let mut scores = Vec::with_capacity(r.candidates);
+    let mut contest = Contest::new(r.candidates);
     for c in 0..r.candidates {
         let mut cand = state.clone();
         if c > 0 {
@@ -479,24 +505,10 @@ fn restart_at_phase(
         };
         run_until(setup, &mut cand, until, opts, inner)
             .with_context(|| format!("phase {k} restart candidate {c}"))?;
-        let score = Some(setup.restart_score(&cand)).filter(|s| !s.is_nan());
-        let score = score.unwrap_or(f64::NEG_INFINITY);
-        scores.push(score);
-        if best.as_ref().map_or(true, |(b, _, _)| score > *b) {
-            best = Some((score, c, cand));
-        }
+        contest.enter(setup, c, cand);
     }
-    let (_, chosen, mut kept) = best.expect("at least one candidate");
-    eprintln!(
-        "phase {k} restarts: candidate {chosen} of {} continues (scores {})",
-        r.candidates,
-        scores
-            .iter()
-            .map(|s| format!("{s:.1}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    kept.phase_restarts.push(RestartRecord { scores, chosen });
+    let (mut kept, record) = contest.winner(&format!("phase {k} restarts"));
+    kept.phase_restarts.push(record);
     Ok(kept)
 }
 
