@@ -278,9 +278,7 @@ fn score_against_truth(
     data: &Dataset,
 ) {
     let steps = data.steps;
-    let pred_b: Vec<Vec<f64>> = segs.iter().map(|s| boundaries(s, steps)).collect();
-    let true_b: Vec<Vec<usize>> = truths.iter().map(|g| g.boundaries.clone()).collect();
-    m.boundary_f1 = Some(metrics::boundary_f1(&pred_b, &true_b, BOUNDARY_TOLERANCE).f1);
+    m.boundary_f1 = boundary_score(segs, data, BOUNDARY_TOLERANCE).map(|s| s.f1);
     let pred_n: Vec<usize> = segs.iter().map(|s| s.segments.len()).collect();
     let true_n: Vec<usize> = truths.iter().map(|g| g.skills.len()).collect();
     m.segment_accuracy = Some(metrics::segment_count_accuracy(&pred_n, &true_n));
