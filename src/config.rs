@@ -75,6 +75,41 @@ pub struct ModelConfig {
     /// it is the paper's reading (`relaxed`), so job ids stay as they were.
     #[serde(skip_serializing_if = "SkillSample::is_paper")]
     pub skill_sample: SkillSample,
+    /// The RNN's preprocessing p(tau) (Sec. II-A). Left out of the serialised
+    /// config while it is the paper's choice (`mean-velocity`), so job ids stay.
+    #[serde(skip_serializing_if = "Preprocess::is_paper")]
+    pub preprocess: Preprocess,
+}
+
+/// The preprocessing p(tau) of the inference RNN's input (paper Sec. II-A: "we
+/// tested with p as the identity function and p outputting the mean velocity of
+/// tau over all dimensions for each timestep. The mean velocity performed
+/// slightly better and was used in all evaluations"). docs/model.md,
+/// "Preprocessing p(tau)", has when the identity is worth trying.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Preprocess {
+    /// The paper's evaluations: the mean absolute velocity over the D
+    /// dimensions, T values per trajectory, standardised with one scalar.
+    #[default]
+    MeanVelocity,
+    /// The paper's other option: the standardised trajectory itself, T·D
+    /// values, so the RNN sees every dimension (not only the speed).
+    Identity,
+}
+
+impl Preprocess {
+    pub fn is_paper(&self) -> bool {
+        *self == Self::MeanVelocity
+    }
+
+    /// Values of p(tau) per trajectory of `steps` × `dim`.
+    pub fn width(self, steps: usize, dim: usize) -> usize {
+        match self {
+            Self::MeanVelocity => steps,
+            Self::Identity => steps * dim,
+        }
+    }
 }
 
 /// How a training pass draws the skill z_s (paper Sec. II-A: Gumbel-softmax).
@@ -143,6 +178,7 @@ impl Default for ModelConfig {
             t_eps: 0.85,
             conditioning: Conditioning::Encoder,
             skill_sample: SkillSample::Relaxed,
+            preprocess: Preprocess::MeanVelocity,
         }
     }
 }
@@ -525,6 +561,8 @@ impl RunConfig {
         v["train"]["validation"] = serde_json::json!(self.train.validation);
         v["model"]["skill_sample"] =
             serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
+        v["model"]["preprocess"] =
+            serde_json::to_value(self.model.preprocess).expect("Preprocess serialises to JSON");
         v["method"] = serde_json::to_value(self.method).expect("Method serialises to JSON");
         v["peers"] = serde_json::to_value(&self.peers).expect("PeersConfig serialises to JSON");
         v
@@ -912,6 +950,7 @@ mod tests {
         assert!(plain["train"].get("restarts").is_none());
         assert!(plain["model"].get("conditioning").is_none());
         assert!(plain["model"].get("skill_sample").is_none());
+        assert!(plain["model"].get("preprocess").is_none());
         assert!(plain["train"].get("validation").is_none());
         assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
@@ -921,6 +960,7 @@ mod tests {
         assert_eq!(full["train"]["restarts"]["at_phases"], false);
         assert_eq!(full["model"]["conditioning"], "encoder");
         assert_eq!(full["model"]["skill_sample"], "relaxed");
+        assert_eq!(full["model"]["preprocess"], "mean-velocity");
         let back: RunConfig = serde_json::from_value(full).unwrap();
         assert_eq!(back, c);
         let mut on = c.clone();
@@ -940,6 +980,11 @@ mod tests {
         assert_eq!(
             serde_json::to_value(&on).unwrap()["model"]["skill_sample"],
             "straight-through"
+        );
+        on.model.preprocess = Preprocess::Identity;
+        assert_eq!(
+            serde_json::to_value(&on).unwrap()["model"]["preprocess"],
+            "identity"
         );
     }
 }

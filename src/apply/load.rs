@@ -137,6 +137,7 @@ impl TrainedRun {
             self.dim(),
             &self.stdz,
             Some(self.vel),
+            self.model.cfg.preprocess,
         )
         .0
     }

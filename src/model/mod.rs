@@ -138,9 +138,11 @@ impl Skid {
         let mut add = |name: &str, r: usize, c: usize, fan_in: usize| {
             s.add(name, r, c, 1.0 / (fan_in as f32).sqrt(), rng)
         };
-        let rnn_fan = steps + h + 2;
+        // p(tau) has T values (mean velocity) or T·D (identity), `model.preprocess`.
+        let p_width = cfg.preprocess.width(steps, dim);
+        let rnn_fan = p_width + h + 2;
         let rnn_x = Lin {
-            w: add("rnn.w_x", steps, h, rnn_fan),
+            w: add("rnn.w_x", p_width, h, rnn_fan),
             b: add("rnn.b", 1, h, rnn_fan),
             skip: None,
         };
@@ -271,7 +273,8 @@ impl Skid {
         let zeros = |cols: usize| dev.zeros_like(&(m, cols));
 
         // W_x p(tau) + b is the same for all K samples and all iterations: once per trajectory.
-        let p_t = taped(dev.tensor_from_vec(p.to_vec(), (batch, self.steps)));
+        let p_width = self.cfg.preprocess.width(self.steps, self.dim);
+        let p_t = taped(dev.tensor_from_vec(p.to_vec(), (batch, p_width)));
         let xp = affine(p_t, &w[l.rnn_x.w], &w[l.rnn_x.b]);
         let rows: Vec<usize> = (0..m).map(|r| r / k).collect();
         let rnn_w = RnnWeights {

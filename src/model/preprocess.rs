@@ -4,14 +4,16 @@
 //! each timestep ... performed slightly better and was used in all
 //! evaluations". We take the mean absolute velocity (finite difference, step 0
 //! copies step 1), standardised with one scalar mean and std over the training
-//! set (design note, item 5).
+//! set (design note, item 5). The paper's other option, the identity
+//! (`model.preprocess: identity`), gives the RNN the standardised trajectory.
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::Preprocess;
 use crate::data::{Standardizer, Trajectory};
 
 /// Trajectories ready for the model: `x` (N × T·D) standardised per dimension,
-/// `p` (N × T) the preprocessed RNN input.
+/// `p` (N × P) the preprocessed RNN input, P = [`Preprocess::width`].
 #[derive(Clone, Debug)]
 pub struct Inputs {
     pub n: usize,
@@ -19,6 +21,8 @@ pub struct Inputs {
     pub dim: usize,
     pub x: Vec<f32>,
     pub p: Vec<f32>,
+    /// P: values of p(tau) per trajectory.
+    pub p_width: usize,
 }
 
 /// Scalar standardisation of p(tau), fitted on the training set.
@@ -64,13 +68,15 @@ impl VelocityScale {
 }
 
 impl Inputs {
-    /// Standardises `trajs` and computes p(tau) with the given scales.
+    /// Standardises `trajs` and computes p(tau) with the given scales (the
+    /// velocity scale is fitted, and returned, whichever `preprocess` is).
     pub fn new(
         trajs: &[Trajectory],
         steps: usize,
         dim: usize,
         stdz: &Standardizer,
         vel: Option<VelocityScale>,
+        preprocess: Preprocess,
     ) -> (Self, VelocityScale) {
         let mut x = Vec::with_capacity(trajs.len() * steps * dim);
         for t in trajs {
@@ -78,11 +84,18 @@ impl Inputs {
         }
         let n = trajs.len();
         let vel = vel.unwrap_or_else(|| VelocityScale::fit(&x, n, steps, dim));
-        let mut p = Vec::with_capacity(n * steps);
-        for i in 0..n {
-            let v = mean_abs_velocity(&x[i * steps * dim..(i + 1) * steps * dim], steps, dim);
-            p.extend(v.iter().map(|&v| ((v as f64 - vel.mean) / vel.std) as f32));
-        }
+        let p = match preprocess {
+            Preprocess::MeanVelocity => {
+                let mut p = Vec::with_capacity(n * steps);
+                for i in 0..n {
+                    let row = &x[i * steps * dim..(i + 1) * steps * dim];
+                    let v = mean_abs_velocity(row, steps, dim);
+                    p.extend(v.iter().map(|&v| ((v as f64 - vel.mean) / vel.std) as f32));
+                }
+                p
+            }
+            Preprocess::Identity => x.clone(),
+        };
         (
             Self {
                 n,
@@ -90,6 +103,7 @@ impl Inputs {
                 dim,
                 x,
                 p,
+                p_width: preprocess.width(steps, dim),
             },
             vel,
         )
@@ -116,6 +130,7 @@ impl Inputs {
             dim: self.dim,
             x,
             p,
+            p_width: self.p_width,
         }
     }
 
@@ -130,7 +145,7 @@ impl Inputs {
 
     /// The rows `idx`, as (x, p) slices copied into contiguous buffers.
     pub fn gather(&self, idx: &[usize]) -> (Vec<f32>, Vec<f32>) {
-        let (rx, rp) = (self.steps * self.dim, self.steps);
+        let (rx, rp) = (self.steps * self.dim, self.p_width);
         let mut x = Vec::with_capacity(idx.len() * rx);
         let mut p = Vec::with_capacity(idx.len() * rp);
         for &i in idx {
@@ -150,5 +165,29 @@ mod tests {
         let x: Vec<f32> = (0..10).flat_map(|t| [t as f32, -2.0 * t as f32]).collect();
         let v = mean_abs_velocity(&x, 10, 2);
         assert!(v.iter().all(|&s| (s - 1.5).abs() < 1e-6), "{v:?}");
+    }
+
+    /// The identity gives the RNN the standardised trajectory, T·D values a row.
+    #[test]
+    fn identity_preprocessing_passes_the_standardised_trajectory() {
+        let trajs: Vec<Trajectory> = (0..3)
+            .map(|i| Trajectory {
+                values: (0..10)
+                    .flat_map(|t| [t as f32 * (i + 1) as f32, (t * t) as f32])
+                    .collect(),
+                truth: None,
+            })
+            .collect();
+        let stdz = Standardizer::fit_trajectories(&trajs, 2);
+        let (mv, vel) = Inputs::new(&trajs, 10, 2, &stdz, None, Preprocess::MeanVelocity);
+        let (id, vel_id) = Inputs::new(&trajs, 10, 2, &stdz, None, Preprocess::Identity);
+        assert_eq!((mv.p_width, mv.p.len()), (10, 30));
+        assert_eq!((id.p_width, id.p.len()), (20, 60));
+        assert_eq!(id.p, id.x);
+        assert_eq!(vel, vel_id);
+        assert_eq!(mv.x, id.x);
+        let (_, p) = id.gather(&[2, 0]);
+        assert_eq!(&p[..20], &id.x[40..60]);
+        assert_eq!(&p[20..], &id.x[..20]);
     }
 }

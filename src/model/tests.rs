@@ -188,3 +188,50 @@ fn a_fresh_library_redraws_only_the_skill_vae_and_the_conditioning() {
     }
     assert!(drawn.len() >= 10, "{drawn:?}");
 }
+
+/// `model.preprocess: identity` (docs/model.md, "Preprocessing p(tau)"): the
+/// RNN's input weight has T·D rows and every one of them gets a gradient, so
+/// each dimension of the trajectory reaches the RNN.
+#[test]
+fn identity_preprocessing_feeds_every_dimension_to_the_rnn() {
+    let dim = 2;
+    let cfg = ModelConfig {
+        hidden: 8,
+        linear: 4,
+        skills: 4,
+        sub_steps: 10,
+        vae_hidden: vec![6, 5],
+        preprocess: crate::config::Preprocess::Identity,
+        ..ModelConfig::default()
+    };
+    let skid = Skid::new(&cfg, STEPS, dim, &mut Pcg64::seed_from_u64(3));
+    let w_x = skid.layout.rnn_x.w;
+    assert_eq!(
+        (skid.store.params[w_x].rows, skid.store.params[w_x].cols),
+        (STEPS * dim, 8)
+    );
+    let dev = Cpu::default();
+    let mut rng = Pcg64::seed_from_u64(5);
+    let x: Vec<f32> = (0..BATCH * STEPS * dim)
+        .map(|_| rng.gen_range(-1.0..1.0))
+        .collect();
+    let w = skid.tensors(&dev);
+    let sampling = Sampling::Train {
+        k: 2,
+        temperature: 1.0,
+        rng: &mut rng,
+    };
+    let priors = Priors {
+        p_sigma: 0.1,
+        mu_d: 0.0,
+        sigma_d: 1.0,
+        vae_sigma: 0.02,
+    };
+    let pass = skid.forward(&w, &x, &x, BATCH, sampling, priors);
+    // Every term, since each carries part of the tape (as in the training step).
+    let loss = pass.rec_canvas.sum() + pass.rec_vae.sum() + pass.kl_d.sum() + pass.q_sum.sum();
+    let mut grads = (loss + pass.anchor).backward();
+    let g = grads.get_or_alloc_mut(&w[w_x]).unwrap().to_vec();
+    let rows_reached = g.chunks(8).filter(|r| r.iter().any(|&v| v != 0.0)).count();
+    assert_eq!(rows_reached, STEPS * dim, "rows of W_x with a gradient");
+}

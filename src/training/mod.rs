@@ -123,8 +123,9 @@ impl Setup {
         cfg.validate()?;
         let data = data::generate(&cfg.data).context("generating the data set")?;
         let stdz = Standardizer::fit(&data);
-        let (train, vel) = Inputs::new(&data.train, data.steps, data.dim, &stdz, None);
-        let (test, _) = Inputs::new(&data.test, data.steps, data.dim, &stdz, Some(vel));
+        let pre = cfg.model.preprocess;
+        let (train, vel) = Inputs::new(&data.train, data.steps, data.dim, &stdz, None, pre);
+        let (test, _) = Inputs::new(&data.test, data.steps, data.dim, &stdz, Some(vel), pre);
         let (train, validation) = match cfg.train.validation {
             0 => (train, None),
             v => {
@@ -215,8 +216,8 @@ impl Setup {
              (the data need ground truth and such trajectories)",
             phase.skills
         );
-        let (d, stdz) = (&self.data, &self.stdz);
-        self.train = Inputs::new(&subset.train, d.steps, d.dim, stdz, Some(self.vel)).0;
+        let (d, stdz, pre) = (&self.data, &self.stdz, self.cfg.model.preprocess);
+        self.train = Inputs::new(&subset.train, d.steps, d.dim, stdz, Some(self.vel), pre).0;
         self.phase = k;
         Ok(())
     }
