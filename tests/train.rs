@@ -333,6 +333,34 @@ fn a_validation_split_selects_the_evaluation_with_the_best_held_out_likelihood()
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["selected"]["iteration"], best.0);
     assert_eq!(summary["selected"]["validation_ll"].as_f64(), Some(best.1));
+    // The selected model's parameters are kept, and reopened they segment the
+    // test set as the selected evaluation recorded (the final ones as the last).
+    for (file, point) in [
+        ("params-selected.safetensors", "selected"),
+        ("params.safetensors", "final"),
+    ] {
+        let run = skid::apply::load::TrainedRun::open_with(&out, file).unwrap();
+        let segs = run.segment_inputs(&run.test);
+        let f1 = skid::evaluation::boundary_score(
+            &segs,
+            &run.data,
+            skid::evaluation::BOUNDARY_TOLERANCE,
+        )
+        .unwrap()
+        .f1;
+        assert_eq!(Some(f1), summary[point]["boundary_f1"].as_f64(), "{file}");
+    }
+    let (sel, fin) = (
+        std::fs::read(out.join("params-selected.safetensors")).unwrap(),
+        std::fs::read(out.join("params.safetensors")).unwrap(),
+    );
+    assert_eq!(
+        sel == fin,
+        best.0 == rows.last().unwrap().0,
+        "selected iteration {}",
+        best.0
+    );
+    assert!(!plain.join("params-selected.safetensors").exists());
     // Without the split: no column, no `selected`, and other training batches.
     let plain_curve = std::fs::read_to_string(plain.join("curve.csv")).unwrap();
     assert!(!plain_curve.contains("validation_ll"));

@@ -62,6 +62,12 @@ pub struct TrainedRun {
 impl TrainedRun {
     /// Opens `dir`; checks every file before regenerating the data.
     pub fn open(dir: &Path) -> Result<Self, ApplyError> {
+        Self::open_with(dir, "params.safetensors")
+    }
+
+    /// [`TrainedRun::open`] with the parameters of `params_file` in `dir`
+    /// instead of the final ones (e.g. `params-selected.safetensors`).
+    pub fn open_with(dir: &Path, params_file: &str) -> Result<Self, ApplyError> {
         let not_a_run = |problem: String| ApplyError::NotARun {
             dir: dir.to_path_buf(),
             problem,
@@ -74,7 +80,7 @@ impl TrainedRun {
             .map_err(|e| not_a_run(format!("cannot read summary.json ({e})")))?;
         let summary: Summary = serde_json::from_str(&text)
             .map_err(|e| not_a_run(format!("summary.json is not a run summary ({e})")))?;
-        let params_path = dir.join("params.safetensors");
+        let params_path = dir.join(params_file);
         let bytes = std::fs::read(&params_path).map_err(|e| ApplyError::Params {
             path: params_path.clone(),
             reason: e.to_string(),

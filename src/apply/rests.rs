@@ -33,17 +33,29 @@ pub fn score_run(
     run_dir: &Path,
     stored_f1: Option<f64>,
 ) -> Result<Option<BoundaryScore>> {
+    score_params(cfg, run_dir, "params.safetensors", stored_f1)
+}
+
+/// [`score_run`] for the test model in `params_file` of `run_dir` (the final
+/// `params.safetensors`, or `params-selected.safetensors`); `stored_f1` is
+/// the ±5-step F1 the run recorded for those parameters.
+pub fn score_params(
+    cfg: &RunConfig,
+    run_dir: &Path,
+    params_file: &str,
+    stored_f1: Option<f64>,
+) -> Result<Option<BoundaryScore>> {
     if !has_rests(cfg) {
         return Ok(None);
     }
-    let run = TrainedRun::open(run_dir)?;
+    let run = TrainedRun::open_with(run_dir, params_file)?;
     let segs = run.segment_inputs(&run.test);
     let again = evaluation::boundary_score(&segs, &run.data, BOUNDARY_TOLERANCE)
         .context("a stand-in's test set has ground truth")?
         .f1;
     if stored_f1 != Some(again) {
         bail!(
-            "{}: the reopened test model gives boundary F1 {again}, the run stored {stored_f1:?}: not scored",
+            "{}: the test model of {params_file} gives boundary F1 {again}, the run stored {stored_f1:?}: not scored",
             run_dir.display()
         );
     }

@@ -67,6 +67,10 @@ pub struct State {
     /// With `train.restarts.at_phases`: the candidates of each phase change.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub phase_restarts: Vec<RestartRecord>,
+    /// With `train.validation`: the test model's parameters at the evaluation
+    /// [`selected`] picks so far (written as `params-selected.safetensors`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub selected: Option<crate::model::ParamStore>,
 }
 
 /// The restart candidates' scores (test-model log-likelihood on the scoring
@@ -81,6 +85,14 @@ impl State {
     /// The parameters the test model uses: the moving average if there is one.
     pub fn test_params(&self) -> &crate::model::ParamStore {
         self.ema.as_ref().unwrap_or(&self.params)
+    }
+
+    /// After an evaluation was added to the curve: if [`selected`] now picks
+    /// it, keeps the test model's parameters as the selected model.
+    fn keep_if_selected(&mut self) {
+        if selected_index(&self.curve).is_some_and(|i| i + 1 == self.curve.len()) {
+            self.selected = Some(self.test_params().clone());
+        }
     }
 
     /// Folds the current parameters into the moving average, with the usual
@@ -182,6 +194,7 @@ impl Setup {
             ema: None,
             restarts: None,
             phase_restarts: Vec::new(),
+            selected: None,
         })
     }
 
@@ -313,11 +326,19 @@ pub fn add_rest_aware(cfg: &RunConfig, dir: &std::path::Path) -> Result<()> {
     if !crate::apply::rests::has_rests(cfg) {
         return Ok(());
     }
-    let stored = outputs::read_summary(dir)?.last.boundary_f1;
-    match crate::apply::rests::score_run(cfg, dir, stored)? {
-        Some(score) => outputs::add_rest_aware(dir, score),
-        None => Ok(()),
+    let summary = outputs::read_summary(dir)?;
+    if let Some(score) = crate::apply::rests::score_run(cfg, dir, summary.last.boundary_f1)? {
+        outputs::add_rest_aware(dir, score)?;
     }
+    // With `train.validation`: the selected model too, checked against its record.
+    let (file, selected) = (outputs::SELECTED_PARAMS, summary.selected.as_ref());
+    if let (true, Some(point)) = (dir.join(file).is_file(), selected) {
+        let stored = point.boundary_f1;
+        if let Some(score) = crate::apply::rests::score_params(cfg, dir, file, stored)? {
+            outputs::add_selected_rest_aware(dir, score)?;
+        }
+    }
+    Ok(())
 }
 
 /// A peer method: fit, segment and evaluate in one go (no checkpoints: a
@@ -575,6 +596,7 @@ fn run_until(
             row.shown_skills = setup.shown_skills();
             row.validation_ll = setup.validation_ll(state);
             state.curve.push(row);
+            state.keep_if_selected();
             state.window = [0.0; 4];
             // The curve so far, for anyone watching a long run; rewritten at the end.
             outputs::write_atomic(
@@ -642,13 +664,19 @@ pub fn best_and_final(curve: &[CurveRow]) -> Option<(&CurveRow, &CurveRow)> {
 /// With `train.validation`: the curve row whose validation log-likelihood is
 /// highest (the first of equal ones; a NaN is never chosen).
 pub fn selected(curve: &[CurveRow]) -> Option<&CurveRow> {
+    selected_index(curve).map(|i| &curve[i])
+}
+
+fn selected_index(curve: &[CurveRow]) -> Option<usize> {
     curve
         .iter()
-        .filter(|r| r.validation_ll.is_some_and(|v| !v.is_nan()))
-        .fold(None::<&CurveRow>, |b, r| match b {
-            Some(b) if b.validation_ll >= r.validation_ll => Some(b),
-            _ => Some(r),
+        .enumerate()
+        .filter(|(_, r)| r.validation_ll.is_some_and(|v| !v.is_nan()))
+        .fold(None::<(usize, &CurveRow)>, |b, (i, r)| match b {
+            Some(b) if b.1.validation_ll >= r.validation_ll => Some(b),
+            _ => Some((i, r)),
         })
+        .map(|(i, _)| i)
 }
 
 impl CurveRow {

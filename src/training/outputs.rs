@@ -106,6 +106,11 @@ pub struct Summary {
     /// (`crate::apply::rests`, issue 19).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rest_aware: Option<crate::evaluation::metrics::BoundaryScore>,
+    /// With `train.validation` on data with rests: the rest-aware score of
+    /// the selected model (`params-selected.safetensors`), as `rest_aware` is
+    /// of the final one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub selected_rest_aware: Option<crate::evaluation::metrics::BoundaryScore>,
     /// With `train.validation`: the evaluation whose validation
     /// log-likelihood was highest, the model chosen without labels (issue 19).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -124,6 +129,14 @@ pub fn add_whole(dir: &Path, scores: crate::apply::score::Scores) -> Result<()> 
 /// Adds the rest-aware boundary score to the `summary.json` of `dir`.
 pub fn add_rest_aware(dir: &Path, score: crate::evaluation::metrics::BoundaryScore) -> Result<()> {
     update_summary(dir, |s| s.rest_aware = Some(score))
+}
+
+/// Adds the selected model's rest-aware score to `dir`'s summary.json.
+pub fn add_selected_rest_aware(
+    dir: &Path,
+    score: crate::evaluation::metrics::BoundaryScore,
+) -> Result<()> {
+    update_summary(dir, |s| s.selected_rest_aware = Some(score))
 }
 
 /// The `summary.json` of `dir`, parsed.
@@ -175,6 +188,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 }
 
 pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) -> Result<()> {
+    // Before summary.json, whose presence marks a complete run.
+    if let Some(params) = &state.selected {
+        write_atomic(&dir.join(SELECTED_PARAMS), &params.to_safetensors())?;
+    }
     write_run(
         dir,
         &setup.cfg,
@@ -189,6 +206,10 @@ pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) ->
     }
     update_summary(dir, |s| s.phase_restarts = state.phase_restarts.clone())
 }
+
+/// With `train.validation`: the test model of the evaluation reported as
+/// `selected` (docs/model.md, "Selected model"); `params.safetensors` stays the final one.
+pub const SELECTED_PARAMS: &str = "params-selected.safetensors";
 
 /// The outputs of a run of a peer method (`crate::peers`): the same files as
 /// SKID's, with the peer's fitted parameters in `params.json` and a curve of
@@ -231,6 +252,7 @@ fn write_run(
         restarts,
         whole: None,
         rest_aware: None,
+        selected_rest_aware: None,
         selected: super::selected(curve).map(Point::from),
         phase_restarts: Vec::new(),
     };
