@@ -11,17 +11,38 @@ use crate::config::Conditioning;
 const STEPS: usize = 40;
 const BATCH: usize = 3;
 
-fn model(mode: Conditioning) -> Skid {
-    let cfg = ModelConfig {
+/// A small model for `STEPS` × `dim` data.
+fn small_model(dim: usize, edit: impl FnOnce(&mut ModelConfig)) -> Skid {
+    let mut cfg = ModelConfig {
         hidden: 8,
         linear: 4,
         skills: 4,
         sub_steps: 10,
         vae_hidden: vec![6, 5],
-        conditioning: mode,
         ..ModelConfig::default()
     };
-    Skid::new(&cfg, STEPS, 1, &mut Pcg64::seed_from_u64(3))
+    edit(&mut cfg);
+    Skid::new(&cfg, STEPS, dim, &mut Pcg64::seed_from_u64(3))
+}
+
+fn model(mode: Conditioning) -> Skid {
+    small_model(1, |c| c.conditioning = mode)
+}
+
+/// One training pass (K = 2, temperature 1) over `BATCH` rows of `(x, p)`.
+fn train_pass(skid: &Skid, w: &[C2], (x, p): (&[f32], &[f32]), rng: &mut Pcg64) -> Pass {
+    let sampling = Sampling::Train {
+        k: 2,
+        temperature: 1.0,
+        rng,
+    };
+    let priors = Priors {
+        p_sigma: 0.1,
+        mu_d: 0.0,
+        sigma_d: 1.0,
+        vae_sigma: 0.02,
+    };
+    skid.forward(w, x, p, BATCH, sampling, priors)
 }
 
 /// Runs one training pass and returns it with the tensors of the parameters.
@@ -34,18 +55,7 @@ fn pass(skid: &Skid, dev: &Cpu) -> (Pass, Vec<C2>) {
         .map(|_| rng.gen_range(-1.0..1.0))
         .collect();
     let w = skid.tensors(dev);
-    let sampling = Sampling::Train {
-        k: 2,
-        temperature: 1.0,
-        rng: &mut rng,
-    };
-    let priors = Priors {
-        p_sigma: 0.1,
-        mu_d: 0.0,
-        sigma_d: 1.0,
-        vae_sigma: 0.02,
-    };
-    let pass = skid.forward(&w, &x, &p, BATCH, sampling, priors);
+    let pass = train_pass(skid, &w, (&x, &p), &mut rng);
     // At least one row must reach iteration 2, or no term can involve z_s^{n-1}.
     assert!(
         pass.active_count > (BATCH * 2) as f64,
@@ -195,16 +205,7 @@ fn a_fresh_library_redraws_only_the_skill_vae_and_the_conditioning() {
 #[test]
 fn identity_preprocessing_feeds_every_dimension_to_the_rnn() {
     let dim = 2;
-    let cfg = ModelConfig {
-        hidden: 8,
-        linear: 4,
-        skills: 4,
-        sub_steps: 10,
-        vae_hidden: vec![6, 5],
-        preprocess: crate::config::Preprocess::Identity,
-        ..ModelConfig::default()
-    };
-    let skid = Skid::new(&cfg, STEPS, dim, &mut Pcg64::seed_from_u64(3));
+    let skid = small_model(dim, |c| c.preprocess = crate::config::Preprocess::Identity);
     let w_x = skid.layout.rnn_x.w;
     assert_eq!(
         (skid.store.params[w_x].rows, skid.store.params[w_x].cols),
@@ -216,18 +217,7 @@ fn identity_preprocessing_feeds_every_dimension_to_the_rnn() {
         .map(|_| rng.gen_range(-1.0..1.0))
         .collect();
     let w = skid.tensors(&dev);
-    let sampling = Sampling::Train {
-        k: 2,
-        temperature: 1.0,
-        rng: &mut rng,
-    };
-    let priors = Priors {
-        p_sigma: 0.1,
-        mu_d: 0.0,
-        sigma_d: 1.0,
-        vae_sigma: 0.02,
-    };
-    let pass = skid.forward(&w, &x, &x, BATCH, sampling, priors);
+    let pass = train_pass(&skid, &w, (&x, &x), &mut rng);
     // Every term, since each carries part of the tape (as in the training step).
     let loss = pass.rec_canvas.sum() + pass.rec_vae.sum() + pass.kl_d.sum() + pass.q_sum.sum();
     let mut grads = (loss + pass.anchor).backward();
