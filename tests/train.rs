@@ -47,6 +47,16 @@ fn train_ok(cfg: &Path, out: &Path) -> String {
     stderr(&o)
 }
 
+/// The iteration column of `dir`'s curve.csv.
+fn curve_iterations(dir: &Path) -> Vec<String> {
+    let curve = std::fs::read_to_string(dir.join("curve.csv")).unwrap();
+    curve
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().to_string())
+        .collect()
+}
+
 fn assert_refused(args: &[&str], needle: &str, out_dir: &Path) {
     let o = skid(args);
     assert!(!o.status.success(), "{args:?} should fail");
@@ -187,13 +197,7 @@ fn restarts_keep_the_best_candidate_and_repeat_exactly() {
     let best = scores.iter().cloned().fold(f64::MIN, f64::max);
     assert_eq!(scores[chosen], best, "{scores:?}");
     // The kept candidate's curve runs from its first evaluation to the end: 24 / 8 rows.
-    let curve = std::fs::read_to_string(a.join("curve.csv")).unwrap();
-    let iters: Vec<&str> = curve
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').next().unwrap())
-        .collect();
-    assert_eq!(iters, ["8", "16", "24"]);
+    assert_eq!(curve_iterations(&a), ["8", "16", "24"]);
 }
 
 #[test]
@@ -421,13 +425,7 @@ fn restarts_at_phase_changes_pick_a_candidate_per_change_and_repeat_exactly() {
         assert!(r["chosen"].as_u64().unwrap() < 3);
     }
     // The curve keeps one row per evaluation of the kept candidates: 8, 16, 24.
-    let curve = std::fs::read_to_string(a.join("curve.csv")).unwrap();
-    let its: Vec<&str> = curve
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').next().unwrap())
-        .collect();
-    assert_eq!(its, ["8", "16", "24"]);
+    assert_eq!(curve_iterations(&a), ["8", "16", "24"]);
     for f in [
         "summary.json",
         "curve.csv",
