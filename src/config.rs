@@ -239,6 +239,32 @@ pub struct TrainConfig {
     /// docs/model.md, "Selected model".
     #[serde(skip_serializing_if = "is_zero_count")]
     pub validation: usize,
+    /// How the duration KL of the iterations of one trajectory enters the
+    /// capacity term `gamma_d |KL_d − C_d|` (issue 19): `sum` (the stored
+    /// runs' reading, the KL of the joint z_d) or `per-segment` (its mean over
+    /// the trajectory's active iterations, the reading under which Table I's
+    /// capacities are of the size of the KL). Left out of the serialised
+    /// config while `sum`. docs/model.md, "KL_d per segment".
+    #[serde(skip_serializing_if = "KlD::is_paper")]
+    pub kl_d: KlD,
+}
+
+/// The reduction of KL(q(z_d^n) || p(z_d)) over a trajectory's active
+/// iterations n in the capacity term (`train.kl_d`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum KlD {
+    /// Σ_n KL_n: the KL of all of a trajectory's durations together.
+    #[default]
+    Sum,
+    /// (1/N) Σ_n KL_n over the N active iterations: one duration's KL.
+    PerSegment,
+}
+
+impl KlD {
+    pub fn is_paper(&self) -> bool {
+        *self == Self::Sum
+    }
 }
 
 /// One phase of a data schedule (continuous learning, Sec. III-C): from
@@ -394,6 +420,7 @@ impl Default for TrainConfig {
             restarts: Restarts::default(),
             phases: Vec::new(),
             validation: 0,
+            kl_d: KlD::Sum,
         }
     }
 }
@@ -559,6 +586,7 @@ impl RunConfig {
         v["model"]["conditioning"] =
             serde_json::to_value(self.model.conditioning).expect("Conditioning serialises to JSON");
         v["train"]["validation"] = serde_json::json!(self.train.validation);
+        v["train"]["kl_d"] = serde_json::to_value(self.train.kl_d).expect("KlD serialises to JSON");
         v["model"]["skill_sample"] =
             serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
         v["model"]["preprocess"] =
@@ -952,6 +980,7 @@ mod tests {
         assert!(plain["model"].get("skill_sample").is_none());
         assert!(plain["model"].get("preprocess").is_none());
         assert!(plain["train"].get("validation").is_none());
+        assert!(plain["train"].get("kl_d").is_none());
         assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
         assert_eq!(full["method"], "skid");
@@ -961,6 +990,7 @@ mod tests {
         assert_eq!(full["model"]["conditioning"], "encoder");
         assert_eq!(full["model"]["skill_sample"], "relaxed");
         assert_eq!(full["model"]["preprocess"], "mean-velocity");
+        assert_eq!(full["train"]["kl_d"], "sum");
         let back: RunConfig = serde_json::from_value(full).unwrap();
         assert_eq!(back, c);
         let mut on = c.clone();
@@ -985,6 +1015,11 @@ mod tests {
         assert_eq!(
             serde_json::to_value(&on).unwrap()["model"]["preprocess"],
             "identity"
+        );
+        on.train.kl_d = KlD::PerSegment;
+        assert_eq!(
+            serde_json::to_value(&on).unwrap()["train"]["kl_d"],
+            "per-segment"
         );
     }
 }

@@ -99,6 +99,8 @@ pub struct Pass {
     pub q_sum: T1,
     /// Number of active (row, iteration) pairs.
     pub active_count: f64,
+    /// Active iterations of each row, (M,) (at least 1: the first always is).
+    pub row_active: Vec<f32>,
     /// With `model.conditioning` `prior` or `encoder-and-prior` only: Σ over
     /// active iterations n ≥ 2 of [`transition_log_lik`] of q(z_s^n) under
     /// softmax(z_s^{n-1} W), (M,). Only W has a gradient (docs/model.md,
@@ -296,6 +298,7 @@ impl Skid {
         let mut kl_d = taped1(dev.zeros_like(&(m,)));
         let mut q_sum = taped1(dev.zeros_like(&(s,)));
         let mut active_count = 0.0;
+        let mut row_active = vec![0.0f32; m];
         let mut transition_ll: Option<T1> = None;
         // z_s^{n-1} the encoder does not read (`prior`): their tapes join the anchor.
         let mut unread = Vec::new();
@@ -315,6 +318,7 @@ impl Skid {
                 })
                 .collect();
             active_count += mask.iter().sum::<f32>() as f64;
+            row_active.iter_mut().zip(&mask).for_each(|(r, v)| *r += v);
             let mask_t = dev.tensor_from_vec(mask.clone(), (m,));
 
             // 1. inference RNN and output layer.
@@ -444,6 +448,7 @@ impl Skid {
             kl_d,
             q_sum,
             active_count,
+            row_active,
             transition_ll,
             segments,
             anchor,

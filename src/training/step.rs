@@ -5,6 +5,7 @@ use dfdx::prelude::*;
 
 use super::guard::{check, Term};
 use super::{Setup, State};
+use crate::config::KlD;
 use crate::model::{ParamStore, Sampling};
 use crate::objective::{batch_prior_kl, capacity, iwae};
 
@@ -40,7 +41,13 @@ pub fn train_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu
         - row as f64 * (t.p_sigma.ln() + 0.5 * (2.0 * std::f64::consts::PI).ln());
 
     let rec = iwae(rec_canvas + pass.rec_vae, b, k);
-    let kl_d = pass.kl_d.mean();
+    let kl_d = match t.kl_d {
+        KlD::Sum => pass.kl_d.mean(),
+        KlD::PerSegment => {
+            let per: Vec<f32> = pass.row_active.iter().map(|n| 1.0 / n).collect();
+            (pass.kl_d * dev.tensor_from_vec(per, (pass.rows,))).mean()
+        }
+    };
     let kl_s = batch_prior_kl(pass.q_sum, pass.active_count);
     let (kl_d_v, kl_s_v, rec_v) = (
         kl_d.as_vec()[0] as f64,

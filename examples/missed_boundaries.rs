@@ -1,0 +1,59 @@
+//! Which true boundaries a trained stand-in model misses, and how it miscounts
+//! (issue 19): reopens a run folder, segments its test set, and prints
+//! (1) true against predicted segment count, (2) for each pair of consecutive
+//! true skills (goal a → b → c), how often a predicted boundary falls inside
+//! the rest between them (±5 steps) and the rest's length.
+//! Run: `cargo run --release --example missed_boundaries -- results/<spec>/<job>`
+//! (optionally `params-selected.safetensors` as the second argument).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use skid::apply::load::TrainedRun;
+use skid::evaluation::boundaries;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let dir = args
+        .get(1)
+        .ok_or("usage: missed_boundaries RUN_DIR [PARAMS_FILE]")?;
+    let file = args.get(2).map_or("params.safetensors", String::as_str);
+    let run = TrainedRun::open_with(Path::new(dir), file)?;
+    let segs = run.segment_inputs(&run.test);
+    let mut counts: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+    // (goal before, goal at the boundary, goal after) -> (hit, total, rest steps summed)
+    let mut pairs: BTreeMap<(usize, usize, usize), (usize, usize, usize)> = BTreeMap::new();
+    for (seg, traj) in segs.iter().zip(&run.data.test) {
+        let gt = traj
+            .truth
+            .as_ref()
+            .ok_or("test trajectory without ground truth")?;
+        *counts
+            .entry((gt.skills.len(), seg.segments.len()))
+            .or_default() += 1;
+        let pred = boundaries(seg, run.data.steps);
+        let rests = gt.rests.clone().unwrap_or_default();
+        for (i, r) in rests.iter().enumerate() {
+            let (lo, hi) = (r[0] as f64 - 5.0, r[1] as f64 + 5.0);
+            let hit = pred.iter().any(|&p| p >= lo && p <= hi);
+            let key = (gt.goals[i], gt.goals[i + 1], gt.goals[i + 2]);
+            let e = pairs.entry(key).or_default();
+            e.0 += hit as usize;
+            e.1 += 1;
+            e.2 += r[1] - r[0] + 1;
+        }
+    }
+    println!("true segments -> predicted segments: trajectories");
+    for ((t, p), n) in &counts {
+        println!("  {t} -> {p}: {n}");
+    }
+    println!("goals a -> b -> c: boundaries found / true, mean rest (steps)");
+    for ((a, b, c), (hit, total, rest)) in &pairs {
+        println!(
+            "  {a} -> {b} -> {c}: {hit} / {total} ({:.2}), rest {:.1}",
+            *hit as f64 / *total as f64,
+            *rest as f64 / *total as f64
+        );
+    }
+    Ok(())
+}
