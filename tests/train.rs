@@ -439,3 +439,46 @@ fn restarts_at_phase_changes_pick_a_candidate_per_change_and_repeat_exactly() {
         );
     }
 }
+
+/// `train.kl_d: per-segment` divides each trajectory's duration KL by its
+/// active iterations: from the same first forward pass (same seed, same
+/// parameters), the first step's KL_d lies between the sum's KL_d / N_max
+/// and the sum's, below it as soon as one trajectory has two segments.
+#[test]
+fn the_per_segment_duration_kl_is_the_sum_over_the_active_iterations() {
+    let tmp = tempfile::tempdir().unwrap();
+    let first_kl_d = |reduction: &str| {
+        let dir = tmp.path().join(reduction);
+        std::fs::create_dir_all(&dir).unwrap();
+        let cfg = tiny_config(&dir, |c| {
+            c["train"]["iterations"] = 1.into();
+            c["train"]["eval_every"] = 1.into();
+            c["train"]["kl_d"] = reduction.into();
+        });
+        train_ok(&cfg, &dir.join("out"));
+        let curve = std::fs::read_to_string(dir.join("out/curve.csv")).unwrap();
+        let mut lines = curve.lines();
+        let col = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .position(|h| h == "kl_d")
+            .expect("curve.csv has kl_d");
+        let v: f64 = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .nth(col)
+            .unwrap()
+            .parse()
+            .unwrap();
+        v
+    };
+    let (sum, per) = (first_kl_d("sum"), first_kl_d("per-segment"));
+    let n_max = 3.0; // the 1-D preset
+    assert!(per < sum, "per-segment {per} vs sum {sum}");
+    assert!(
+        per >= sum / n_max - 1e-6,
+        "per-segment {per} vs sum {sum} / {n_max}"
+    );
+}
