@@ -23,11 +23,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut counts: BTreeMap<(usize, usize), usize> = BTreeMap::new();
     // (goal before, goal at the boundary, goal after) -> (hit, total, rest steps summed)
     let mut pairs: BTreeMap<(usize, usize, usize), (usize, usize, usize)> = BTreeMap::new();
+    let mut shown = 0;
     for (seg, traj) in segs.iter().zip(&run.data.test) {
         let gt = traj
             .truth
             .as_ref()
             .ok_or("test trajectory without ground truth")?;
+        if seg.segments.len() < gt.skills.len() && shown < 6 {
+            shown += 1;
+            let cuts: Vec<String> = seg
+                .segments
+                .iter()
+                .map(|s| format!("[{:.0}, {:.0}) skill {}", s.0 * 199.0, s.1 * 199.0, s.2))
+                .collect();
+            println!(
+                "undercut: true boundaries {:?} rests {:?} skills {:?}; predicted {}",
+                gt.boundaries,
+                gt.rests.clone().unwrap_or_default(),
+                gt.skills,
+                cuts.join(" ")
+            );
+        }
         *counts
             .entry((gt.skills.len(), seg.segments.len()))
             .or_default() += 1;

@@ -247,6 +247,31 @@ pub struct TrainConfig {
     /// config while `sum`. docs/model.md, "KL_d per segment".
     #[serde(skip_serializing_if = "KlD::is_paper")]
     pub kl_d: KlD,
+    /// Which reconstruction terms the IWAE's log-mean-exp over the K samples
+    /// weighs (issue 19): `joint` (the stored runs: canvas and skill-library
+    /// terms together, so the library's per-segment term sets the importance
+    /// weights) or `canvas` (Eq. elbo_capacities' E[log p(tau|z)] alone, the
+    /// library term averaged over the samples beside it). Left out of the
+    /// serialised config while `joint`. docs/model.md, "IWAE on the canvas".
+    #[serde(skip_serializing_if = "Iwae::is_paper")]
+    pub iwae: Iwae,
+}
+
+/// The terms inside the IWAE bound (`train.iwae`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Iwae {
+    /// log-mean-exp_k (log p(tau | z_k) + Σ_n log p(tau_bar_n | z_s,k^n)).
+    #[default]
+    Joint,
+    /// log-mean-exp_k log p(tau | z_k) + mean_k Σ_n log p(tau_bar_n | z_s,k^n).
+    Canvas,
+}
+
+impl Iwae {
+    pub fn is_paper(&self) -> bool {
+        *self == Self::Joint
+    }
 }
 
 /// The reduction of KL(q(z_d^n) || p(z_d)) over a trajectory's active
@@ -421,6 +446,7 @@ impl Default for TrainConfig {
             phases: Vec::new(),
             validation: 0,
             kl_d: KlD::Sum,
+            iwae: Iwae::Joint,
         }
     }
 }
@@ -587,6 +613,8 @@ impl RunConfig {
             serde_json::to_value(self.model.conditioning).expect("Conditioning serialises to JSON");
         v["train"]["validation"] = serde_json::json!(self.train.validation);
         v["train"]["kl_d"] = serde_json::to_value(self.train.kl_d).expect("KlD serialises to JSON");
+        v["train"]["iwae"] =
+            serde_json::to_value(self.train.iwae).expect("Iwae serialises to JSON");
         v["model"]["skill_sample"] =
             serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
         v["model"]["preprocess"] =
@@ -981,6 +1009,7 @@ mod tests {
         assert!(plain["model"].get("preprocess").is_none());
         assert!(plain["train"].get("validation").is_none());
         assert!(plain["train"].get("kl_d").is_none());
+        assert!(plain["train"].get("iwae").is_none());
         assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
         assert_eq!(full["method"], "skid");
@@ -991,6 +1020,7 @@ mod tests {
         assert_eq!(full["model"]["skill_sample"], "relaxed");
         assert_eq!(full["model"]["preprocess"], "mean-velocity");
         assert_eq!(full["train"]["kl_d"], "sum");
+        assert_eq!(full["train"]["iwae"], "joint");
         let back: RunConfig = serde_json::from_value(full).unwrap();
         assert_eq!(back, c);
         let mut on = c.clone();
@@ -1020,6 +1050,11 @@ mod tests {
         assert_eq!(
             serde_json::to_value(&on).unwrap()["train"]["kl_d"],
             "per-segment"
+        );
+        on.train.iwae = Iwae::Canvas;
+        assert_eq!(
+            serde_json::to_value(&on).unwrap()["train"]["iwae"],
+            "canvas"
         );
     }
 }

@@ -482,3 +482,35 @@ fn the_per_segment_duration_kl_is_the_sum_over_the_active_iterations() {
         "per-segment {per} vs sum {sum} / {n_max}"
     );
 }
+
+/// `train.iwae: canvas` changes the objective, not the forward pass: from
+/// the same seed the first step's terms are those of `joint` to the bit, the
+/// next step's (after a different update) are not.
+#[test]
+fn the_canvas_iwae_changes_the_update_and_not_the_first_pass() {
+    let tmp = tempfile::tempdir().unwrap();
+    let rows = |mode: &str| {
+        let dir = tmp.path().join(mode);
+        std::fs::create_dir_all(&dir).unwrap();
+        let cfg = tiny_config(&dir, |c| {
+            c["train"]["iterations"] = 2.into();
+            c["train"]["eval_every"] = 1.into();
+            c["train"]["iwae"] = mode.into();
+        });
+        train_ok(&cfg, &dir.join("out"));
+        let curve = std::fs::read_to_string(dir.join("out/curve.csv")).unwrap();
+        // train_ll and kl_d of each row (columns 2 and 4 of curve.csv).
+        curve
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                (f[1].to_string(), f[3].to_string())
+            })
+            .collect::<Vec<_>>()
+    };
+    let (joint, canvas) = (rows("joint"), rows("canvas"));
+    assert_eq!(joint.len(), 2);
+    assert_eq!(joint[0], canvas[0], "the first pass is the same");
+    assert_ne!(joint[1], canvas[1], "the update differs");
+}

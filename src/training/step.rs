@@ -5,7 +5,7 @@ use dfdx::prelude::*;
 
 use super::guard::{check, Term};
 use super::{Setup, State};
-use crate::config::KlD;
+use crate::config::{Iwae, KlD};
 use crate::model::{ParamStore, Sampling};
 use crate::objective::{batch_prior_kl, capacity, iwae};
 
@@ -40,7 +40,10 @@ pub fn train_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu
     let train_ll = iwae_value(&rec_canvas.as_vec(), b, k)
         - row as f64 * (t.p_sigma.ln() + 0.5 * (2.0 * std::f64::consts::PI).ln());
 
-    let rec = iwae(rec_canvas + pass.rec_vae, b, k);
+    let rec = match t.iwae {
+        Iwae::Joint => iwae(rec_canvas + pass.rec_vae, b, k),
+        Iwae::Canvas => iwae(rec_canvas, b, k) + pass.rec_vae.mean(),
+    };
     let kl_d = match t.kl_d {
         KlD::Sum => pass.kl_d.mean(),
         KlD::PerSegment => {
