@@ -63,6 +63,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for ((t, p), n) in &counts {
         println!("  {t} -> {p}: {n}");
     }
+    println!("{}", count_row(&counts));
+    let t_eps = run.cfg.model.t_eps;
+    let mut late: BTreeMap<usize, (usize, usize)> = BTreeMap::new();
+    for traj in &run.data.test {
+        let gt = traj.truth.as_ref().ok_or("no ground truth")?;
+        let last = gt
+            .boundaries
+            .last()
+            .map_or(0.0, |&b| b as f64 / (run.data.steps - 1) as f64);
+        let e = late.entry(gt.skills.len()).or_default();
+        e.0 += (last >= t_eps) as usize;
+        e.1 += 1;
+    }
+    println!("last true boundary at or past t_eps = {t_eps}, by true count: {late:?}");
     println!("goals a -> b -> c: boundaries found / true, mean rest (steps)");
     for ((a, b, c), (hit, total, rest)) in &pairs {
         println!(
@@ -72,4 +86,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     Ok(())
+}
+
+/// A markdown row: per true segment count, the share of test trajectories
+/// counted right (and how many there are), then the most segments placed.
+fn count_row(counts: &BTreeMap<(usize, usize), usize>) -> String {
+    let mut per: BTreeMap<usize, (usize, usize)> = BTreeMap::new();
+    for (&(t, p), &n) in counts {
+        let e = per.entry(t).or_default();
+        e.0 += if t == p { n } else { 0 };
+        e.1 += n;
+    }
+    let cells: Vec<String> = per
+        .iter()
+        .map(|(t, (right, all))| format!("{t}: {:.2} ({all})", *right as f64 / *all as f64))
+        .collect();
+    let most = counts.keys().map(|k| k.1).max().unwrap_or(0);
+    format!("| {} | {most} |", cells.join(" | "))
 }
