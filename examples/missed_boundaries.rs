@@ -1,8 +1,12 @@
 //! Which true boundaries a trained stand-in model misses, and how it miscounts
-//! (issue 19): reopens a run folder, segments its test set, and prints
-//! (1) true against predicted segment count, (2) for each pair of consecutive
-//! true skills (goal a → b → c), how often a predicted boundary falls inside
-//! the rest between them (±5 steps) and the rest's length.
+//! (issue 19): reopens a run folder, segments its test set, and prints a few
+//! miscounted trajectories (true and predicted segments), (1) true against
+//! predicted segment count, with a markdown row of the share counted right
+//! per true count (docs/reproduction.md, "Which test trajectories are
+//! miscounted"), (2) how many trajectories have their last true boundary past
+//! t_eps, (3) for each pair of consecutive true skills (goal a → b → c), how
+//! often a predicted boundary falls inside the rest between them (±5 steps)
+//! and the rest's length.
 //! Run: `cargo run --release --example missed_boundaries -- results/<spec>/<job>`
 //! (optionally `params-selected.safetensors` as the second argument).
 
@@ -29,7 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .truth
             .as_ref()
             .ok_or("test trajectory without ground truth")?;
-        if seg.segments.len() < gt.skills.len() && shown < 6 {
+        if seg.segments.len() != gt.skills.len() && shown < 8 {
             shown += 1;
             let cuts: Vec<String> = seg
                 .segments
@@ -37,7 +41,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .map(|s| format!("[{:.0}, {:.0}) skill {}", s.0 * 199.0, s.1 * 199.0, s.2))
                 .collect();
             println!(
-                "undercut: true boundaries {:?} rests {:?} skills {:?}; predicted {}",
+                "{}: true boundaries {:?} rests {:?} skills {:?}; predicted {}",
+                if seg.segments.len() < gt.skills.len() {
+                    "undercut"
+                } else {
+                    "overcut"
+                },
                 gt.boundaries,
                 gt.rests.clone().unwrap_or_default(),
                 gt.skills,
