@@ -440,6 +440,20 @@ fn restarts_at_phase_changes_pick_a_candidate_per_change_and_repeat_exactly() {
     }
 }
 
+/// curve.csv of a tiny run of `iterations` steps, evaluated after each, with
+/// `train.<key>: value`, trained in `root/<value>`.
+fn tiny_step_curve(root: &Path, iterations: u64, key: &str, value: &str) -> String {
+    let dir = root.join(value);
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = tiny_config(&dir, |c| {
+        c["train"]["iterations"] = iterations.into();
+        c["train"]["eval_every"] = 1.into();
+        c["train"][key] = value.into();
+    });
+    train_ok(&cfg, &dir.join("out"));
+    std::fs::read_to_string(dir.join("out/curve.csv")).unwrap()
+}
+
 /// `train.kl_d: per-segment` divides each trajectory's duration KL by its
 /// active iterations: from the same first forward pass (same seed, same
 /// parameters), the first step's KL_d lies between the sum's KL_d / N_max
@@ -448,15 +462,7 @@ fn restarts_at_phase_changes_pick_a_candidate_per_change_and_repeat_exactly() {
 fn the_per_segment_duration_kl_is_the_sum_over_the_active_iterations() {
     let tmp = tempfile::tempdir().unwrap();
     let first_kl_d = |reduction: &str| {
-        let dir = tmp.path().join(reduction);
-        std::fs::create_dir_all(&dir).unwrap();
-        let cfg = tiny_config(&dir, |c| {
-            c["train"]["iterations"] = 1.into();
-            c["train"]["eval_every"] = 1.into();
-            c["train"]["kl_d"] = reduction.into();
-        });
-        train_ok(&cfg, &dir.join("out"));
-        let curve = std::fs::read_to_string(dir.join("out/curve.csv")).unwrap();
+        let curve = tiny_step_curve(tmp.path(), 1, "kl_d", reduction);
         let mut lines = curve.lines();
         let col = lines
             .next()
@@ -490,15 +496,7 @@ fn the_per_segment_duration_kl_is_the_sum_over_the_active_iterations() {
 fn the_canvas_iwae_changes_the_update_and_not_the_first_pass() {
     let tmp = tempfile::tempdir().unwrap();
     let rows = |mode: &str| {
-        let dir = tmp.path().join(mode);
-        std::fs::create_dir_all(&dir).unwrap();
-        let cfg = tiny_config(&dir, |c| {
-            c["train"]["iterations"] = 2.into();
-            c["train"]["eval_every"] = 1.into();
-            c["train"]["iwae"] = mode.into();
-        });
-        train_ok(&cfg, &dir.join("out"));
-        let curve = std::fs::read_to_string(dir.join("out/curve.csv")).unwrap();
+        let curve = tiny_step_curve(tmp.path(), 2, "iwae", mode);
         // train_ll and kl_d of each row (columns 2 and 4 of curve.csv).
         curve
             .lines()
