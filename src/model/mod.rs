@@ -97,8 +97,6 @@ pub struct Pass {
     pub kl_d: T1,
     /// Σ over active iterations and rows of the skill posterior q(z_s), (S,).
     pub q_sum: T1,
-    /// Number of active (row, iteration) pairs.
-    pub active_count: f64,
     /// Active iterations of each row, (M,) (at least 1: the first always is).
     pub row_active: Vec<f32>,
     /// With `model.conditioning` `prior` or `encoder-and-prior` only: Σ over
@@ -110,6 +108,13 @@ pub struct Pass {
     pub segments: Vec<Vec<Segment>>,
     /// Zero-valued scalar that carries the tapes of branches that reach no term.
     pub anchor: Tensor<(), f32, Cpu, layers::Tape>,
+}
+
+impl Pass {
+    /// Number of active (row, iteration) pairs.
+    pub fn active_count(&self) -> f64 {
+        self.row_active.iter().map(|&n| n as f64).sum()
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -297,7 +302,6 @@ impl Skid {
         let mut rec_vae = taped1(dev.zeros_like(&(m,)));
         let mut kl_d = taped1(dev.zeros_like(&(m,)));
         let mut q_sum = taped1(dev.zeros_like(&(s,)));
-        let mut active_count = 0.0;
         let mut row_active = vec![0.0f32; m];
         let mut transition_ll: Option<T1> = None;
         // z_s^{n-1} the encoder does not read (`prior`): their tapes join the anchor.
@@ -317,7 +321,6 @@ impl Skid {
                     }
                 })
                 .collect();
-            active_count += mask.iter().sum::<f32>() as f64;
             row_active.iter_mut().zip(&mask).for_each(|(r, v)| *r += v);
             let mask_t = dev.tensor_from_vec(mask.clone(), (m,));
 
@@ -447,7 +450,6 @@ impl Skid {
             rec_vae,
             kl_d,
             q_sum,
-            active_count,
             row_active,
             transition_ll,
             segments,

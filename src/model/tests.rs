@@ -58,9 +58,9 @@ fn pass(skid: &Skid, dev: &Cpu) -> (Pass, Vec<C2>) {
     let pass = train_pass(skid, &w, (&x, &p), &mut rng);
     // At least one row must reach iteration 2, or no term can involve z_s^{n-1}.
     assert!(
-        pass.active_count > (BATCH * 2) as f64,
+        pass.active_count() > (BATCH * 2) as f64,
         "{}",
-        pass.active_count
+        pass.active_count()
     );
     (pass, w)
 }

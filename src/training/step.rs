@@ -35,6 +35,7 @@ pub fn train_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu
     };
     let pass = model.forward(&w, &x, &p, b, sampling, setup.priors());
 
+    let active_count = pass.active_count();
     let row = model.steps * model.dim;
     let rec_canvas = pass.rec_canvas;
     let train_ll = iwae_value(&rec_canvas.as_vec(), b, k)
@@ -51,7 +52,7 @@ pub fn train_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu
             (pass.kl_d * dev.tensor_from_vec(per, (pass.rows,))).mean()
         }
     };
-    let kl_s = batch_prior_kl(pass.q_sum, pass.active_count);
+    let kl_s = batch_prior_kl(pass.q_sum, active_count);
     let (kl_d_v, kl_s_v, rec_v) = (
         kl_d.as_vec()[0] as f64,
         kl_s.as_vec()[0] as f64,
