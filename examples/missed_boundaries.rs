@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use skid::apply::load::TrainedRun;
-use skid::evaluation::boundaries;
+use skid::evaluation::{boundaries, BOUNDARY_TOLERANCE};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -28,6 +28,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // (goal before, goal at the boundary, goal after) -> (hit, total, rest steps summed)
     let mut pairs: BTreeMap<(usize, usize, usize), (usize, usize, usize)> = BTreeMap::new();
     let mut shown = 0;
+    let last_step = (run.data.steps - 1) as f32;
+    let t_eps = run.cfg.model.t_eps;
+    // true count -> (last true boundary at or past t_eps, all)
+    let mut late: BTreeMap<usize, (usize, usize)> = BTreeMap::new();
     for (seg, traj) in segs.iter().zip(&run.data.test) {
         let gt = traj
             .truth
@@ -38,7 +42,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let cuts: Vec<String> = seg
                 .segments
                 .iter()
-                .map(|s| format!("[{:.0}, {:.0}) skill {}", s.0 * 199.0, s.1 * 199.0, s.2))
+                .map(|s| {
+                    format!(
+                        "[{:.0}, {:.0}) skill {}",
+                        s.0 * last_step,
+                        s.1 * last_step,
+                        s.2
+                    )
+                })
                 .collect();
             println!(
                 "{}: true boundaries {:?} rests {:?} skills {:?}; predicted {}",
@@ -56,10 +67,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         *counts
             .entry((gt.skills.len(), seg.segments.len()))
             .or_default() += 1;
+        let last = gt
+            .boundaries
+            .last()
+            .map_or(0.0, |&b| b as f64 / last_step as f64);
+        let e = late.entry(gt.skills.len()).or_default();
+        e.0 += (last >= t_eps) as usize;
+        e.1 += 1;
         let pred = boundaries(seg, run.data.steps);
         let rests = gt.rests.clone().unwrap_or_default();
         for (i, r) in rests.iter().enumerate() {
-            let (lo, hi) = (r[0] as f64 - 5.0, r[1] as f64 + 5.0);
+            let tol = BOUNDARY_TOLERANCE;
+            let (lo, hi) = (r[0] as f64 - tol, r[1] as f64 + tol);
             let hit = pred.iter().any(|&p| p >= lo && p <= hi);
             let key = (gt.goals[i], gt.goals[i + 1], gt.goals[i + 2]);
             let e = pairs.entry(key).or_default();
@@ -73,18 +92,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("  {t} -> {p}: {n}");
     }
     println!("{}", count_row(&counts));
-    let t_eps = run.cfg.model.t_eps;
-    let mut late: BTreeMap<usize, (usize, usize)> = BTreeMap::new();
-    for traj in &run.data.test {
-        let gt = traj.truth.as_ref().ok_or("no ground truth")?;
-        let last = gt
-            .boundaries
-            .last()
-            .map_or(0.0, |&b| b as f64 / (run.data.steps - 1) as f64);
-        let e = late.entry(gt.skills.len()).or_default();
-        e.0 += (last >= t_eps) as usize;
-        e.1 += 1;
-    }
     println!("last true boundary at or past t_eps = {t_eps}, by true count: {late:?}");
     println!("goals a -> b -> c: boundaries found / true, mean rest (steps)");
     for ((a, b, c), (hit, total, rest)) in &pairs {
