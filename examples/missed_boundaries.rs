@@ -1,6 +1,6 @@
 //! Which true boundaries a trained stand-in model misses, and how it miscounts
 //! (issue 19): reopens a run folder, segments its test set, and prints a few
-//! miscounted trajectories (true and predicted segments), (1) true against
+//! miscounted trajectories per (true, predicted) count, (1) true against
 //! predicted segment count, with a markdown row of the share counted right
 //! per true count (docs/reproduction.md, "Which test trajectories are
 //! miscounted"), (2) how many trajectories have their last true boundary past
@@ -16,6 +16,9 @@ use std::path::Path;
 use skid::apply::load::TrainedRun;
 use skid::evaluation::{boundaries, BOUNDARY_TOLERANCE};
 
+/// Miscounted trajectories printed per (true count, predicted count).
+const EXAMPLES_PER_COUNT: usize = 3;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let dir = args
@@ -27,7 +30,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut counts: BTreeMap<(usize, usize), usize> = BTreeMap::new();
     // (goal before, goal at the boundary, goal after) -> (hit, total, rest steps summed)
     let mut pairs: BTreeMap<(usize, usize, usize), (usize, usize, usize)> = BTreeMap::new();
-    let mut shown = 0;
+    // (true count, predicted count) -> examples printed so far
+    let mut shown: BTreeMap<(usize, usize), usize> = BTreeMap::new();
     let last_step = (run.data.steps - 1) as f32;
     let t_eps = run.cfg.model.t_eps;
     // true count -> (last true boundary at or past t_eps, all)
@@ -37,8 +41,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .truth
             .as_ref()
             .ok_or("test trajectory without ground truth")?;
-        if seg.segments.len() != gt.skills.len() && shown < 8 {
-            shown += 1;
+        let seen = shown
+            .entry((gt.skills.len(), seg.segments.len()))
+            .or_default();
+        if seg.segments.len() != gt.skills.len() && *seen < EXAMPLES_PER_COUNT {
+            *seen += 1;
             let cuts: Vec<String> = seg
                 .segments
                 .iter()
