@@ -255,6 +255,14 @@ pub struct TrainConfig {
     /// serialised config while `joint`. docs/model.md, "IWAE on the canvas".
     #[serde(skip_serializing_if = "Iwae::is_paper")]
     pub iwae: Iwae,
+    /// Continuous learning (issue 19, question 5): at each change of
+    /// `train.phases`, every library slot that the test model gives to fewer
+    /// than 1 % of the segments of the new phase's training trajectories
+    /// becomes a copy of the slot whose segments are reconstructed worst, so
+    /// the two can split what that slot covers. Left out of the serialised
+    /// config while off. Not in the paper: docs/model.md, "Reviving unused skills".
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub revive_unused: bool,
 }
 
 /// The terms inside the IWAE bound (`train.iwae`).
@@ -359,6 +367,13 @@ impl Restarts {
 /// Phases start at 0, in increasing order, before the end of training, each
 /// with at least one skill; restart candidates stay inside the first phase.
 fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
+    if t.revive_unused && t.phases.len() < 2 {
+        return Err(bad(
+            "train.revive_unused",
+            true,
+            "acts at a change of train.phases: give at least two phases, or leave it out",
+        ));
+    }
     let Some(first) = t.phases.first() else {
         return Ok(());
     };
@@ -447,6 +462,7 @@ impl Default for TrainConfig {
             validation: 0,
             kl_d: KlD::Sum,
             iwae: Iwae::Joint,
+            revive_unused: false,
         }
     }
 }
@@ -615,6 +631,7 @@ impl RunConfig {
         v["train"]["kl_d"] = serde_json::to_value(self.train.kl_d).expect("KlD serialises to JSON");
         v["train"]["iwae"] =
             serde_json::to_value(self.train.iwae).expect("Iwae serialises to JSON");
+        v["train"]["revive_unused"] = serde_json::json!(self.train.revive_unused);
         v["model"]["skill_sample"] =
             serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
         v["model"]["preprocess"] =
@@ -983,6 +1000,17 @@ mod tests {
             field(|t| t.restarts.at_phases = true).as_deref(),
             Some("train.restarts.at_phases")
         );
+        assert_eq!(
+            field(|t| t.revive_unused = true).as_deref(),
+            Some("train.revive_unused")
+        );
+        assert_eq!(
+            check(&|t: &mut TrainConfig| {
+                phased(false, 1)(t);
+                t.revive_unused = true;
+            }),
+            None
+        );
         assert_eq!(field(|t| t.validation = 1000), None);
         assert_eq!(
             field(|t| {
@@ -1010,6 +1038,7 @@ mod tests {
         assert!(plain["train"].get("validation").is_none());
         assert!(plain["train"].get("kl_d").is_none());
         assert!(plain["train"].get("iwae").is_none());
+        assert!(plain["train"].get("revive_unused").is_none());
         assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
         assert_eq!(full["method"], "skid");
@@ -1021,6 +1050,7 @@ mod tests {
         assert_eq!(full["model"]["preprocess"], "mean-velocity");
         assert_eq!(full["train"]["kl_d"], "sum");
         assert_eq!(full["train"]["iwae"], "joint");
+        assert_eq!(full["train"]["revive_unused"], false);
         let back: RunConfig = serde_json::from_value(full).unwrap();
         assert_eq!(back, c);
         let mut on = c.clone();
@@ -1055,6 +1085,11 @@ mod tests {
         assert_eq!(
             serde_json::to_value(&on).unwrap()["train"]["iwae"],
             "canvas"
+        );
+        on.train.revive_unused = true;
+        assert_eq!(
+            serde_json::to_value(&on).unwrap()["train"]["revive_unused"],
+            true
         );
     }
 }

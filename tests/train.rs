@@ -440,6 +440,76 @@ fn restarts_at_phase_changes_pick_a_candidate_per_change_and_repeat_exactly() {
     }
 }
 
+/// `train.revive_unused` (issue 19, continuous learning): at each phase
+/// change the slots the test model leaves unused (under 1 % of the new
+/// phase's segments) become copies of used ones; summary.json records the
+/// segment counts and the copies, the run repeats byte for byte, and it
+/// differs from the run without revivals.
+#[test]
+fn unused_skills_are_revived_at_phase_changes_and_the_run_repeats_exactly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let phased = |revive: bool| {
+        move |c: &mut serde_json::Value| {
+            c["train"]["phases"] = serde_json::json!([
+                {"start": 0, "skills": [0, 2]},
+                {"start": 8, "skills": [0, 2, 3, 5]},
+                {"start": 16, "skills": [0, 1, 2, 3, 4, 5]}
+            ]);
+            c["train"]["temperature"]["iterations"] = 24.into();
+            if revive {
+                c["train"]["revive_unused"] = true.into();
+            }
+        }
+    };
+    for d in ["on", "off"] {
+        std::fs::create_dir_all(tmp.path().join(d)).unwrap();
+    }
+    let on = tiny_config(&tmp.path().join("on"), phased(true));
+    let off = tiny_config(&tmp.path().join("off"), phased(false));
+    let (a, b, c) = (
+        tmp.path().join("a"),
+        tmp.path().join("b"),
+        tmp.path().join("c"),
+    );
+    let log = train_ok(&on, &a);
+    train_ok(&on, &b);
+    train_ok(&off, &c);
+    assert!(log.contains("phase 1: segments per skill"), "{log}");
+    let text = std::fs::read_to_string(a.join("summary.json")).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let records = summary["revived"].as_array().expect("revived");
+    assert_eq!(records.len(), 2);
+    let mut copied = 0;
+    for (r, phase) in records.iter().zip([1, 2]) {
+        assert_eq!(r["phase"], phase);
+        let uses: Vec<u64> = serde_json::from_value(r["uses"].clone()).unwrap();
+        let total: u64 = uses.iter().sum();
+        assert_eq!(uses.len(), 6);
+        assert!(total > 0);
+        for pair in r["copies"].as_array().unwrap() {
+            let (to, from) = (
+                pair[0].as_u64().unwrap() as usize,
+                pair[1].as_u64().unwrap() as usize,
+            );
+            assert!((uses[to] as f64) < 0.01 * total as f64, "{r}");
+            assert!((uses[from] as f64) >= 0.01 * total as f64, "{r}");
+            copied += 1;
+        }
+    }
+    assert!(copied > 0, "no slot was unused in {records:?}");
+    for f in ["summary.json", "curve.csv", "params.safetensors"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    assert_ne!(
+        std::fs::read(a.join("params.safetensors")).unwrap(),
+        std::fs::read(c.join("params.safetensors")).unwrap()
+    );
+}
+
 /// curve.csv of a tiny run of `iterations` steps, evaluated after each, with
 /// `train.<key>: value`, trained in `root/<value>`.
 fn tiny_step_curve(root: &Path, iterations: u64, key: &str, value: &str) -> String {

@@ -20,6 +20,7 @@ pub mod fused;
 pub mod layers;
 pub mod params;
 pub mod preprocess;
+pub mod slots;
 pub mod st;
 
 use dfdx::prelude::*;

@@ -10,6 +10,7 @@
 mod checkpoint;
 mod guard;
 pub(crate) mod outputs;
+pub mod revive;
 pub mod step;
 
 use std::path::Path;
@@ -67,6 +68,9 @@ pub struct State {
     /// With `train.restarts.at_phases`: the candidates of each phase change.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub phase_restarts: Vec<RestartRecord>,
+    /// With `train.revive_unused`: what each phase change revived.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub revived: Vec<revive::Revival>,
     /// With `train.validation`: the test model's parameters at the evaluation
     /// [`selected`] picks so far (written as `params-selected.safetensors`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -194,6 +198,7 @@ impl Setup {
             ema: None,
             restarts: None,
             phase_restarts: Vec::new(),
+            revived: Vec::new(),
             selected: None,
         })
     }
@@ -559,6 +564,10 @@ fn run_until(
             outputs::write_phase(opts.out_dir, setup.phase, setup, &eval)?;
             setup.enter_phase(k)?;
             batcher = Batcher::new(setup.train.n, t.batch, derive_seed(t.seed, 1000 + k as u64))?;
+            if t.revive_unused {
+                let revival = revive::revive_unused(setup, state, k);
+                state.revived.push(revival);
+            }
             if t.restarts.at_phases {
                 state.batcher = batcher.state();
                 *state = restart_at_phase(setup, state.clone(), k, opts, phase)?;

@@ -119,6 +119,9 @@ pub struct Summary {
     /// and the one kept.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub phase_restarts: Vec<super::RestartRecord>,
+    /// With `train.revive_unused`: the library slots each phase change revived.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub revived: Vec<super::revive::Revival>,
 }
 
 /// Adds the whole-recording scores to the `summary.json` of `dir`.
@@ -201,10 +204,13 @@ pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) ->
         state.restarts.clone(),
         eval,
     )?;
-    if state.phase_restarts.is_empty() {
+    if state.phase_restarts.is_empty() && state.revived.is_empty() {
         return Ok(());
     }
-    update_summary(dir, |s| s.phase_restarts = state.phase_restarts.clone())
+    update_summary(dir, |s| {
+        s.phase_restarts = state.phase_restarts.clone();
+        s.revived = state.revived.clone();
+    })
 }
 
 /// With `train.validation`: the test model of the evaluation reported as
@@ -255,6 +261,7 @@ fn write_run(
         selected_rest_aware: None,
         selected: super::selected(curve).map(Point::from),
         phase_restarts: Vec::new(),
+        revived: Vec::new(),
     };
     write_atomic(&dir.join("curve.csv"), curve_csv(curve).as_bytes())?;
     write_atomic(&dir.join(params.0), params.1)?;

@@ -1,0 +1,128 @@
+//! `train.revive_unused` (issue 19, continuous learning; docs/model.md,
+//! "Reviving unused skills"). Not in the paper.
+//!
+//! With the canvas IWAE, continuous learning segments every phase right but
+//! leaves library slots that no segment uses while phase 3's new skills are
+//! drawn by slots that already hold others. At a phase change each unused slot
+//! becomes a copy of the slot whose segments fit worst, the empty-cluster
+//! remedy of k-means and of vector-quantised codebooks: the two copies then
+//! split what the one covered, as the Gumbel noise sends segments to either.
+
+use serde::{Deserialize, Serialize};
+
+use super::{Setup, State, RESTART_SCORE_ROWS};
+use crate::evaluation::{self, Segmentation};
+use crate::model::slots::{copy_in_buffers, copy_in_store};
+
+/// A slot given fewer than this share of the new phase's segments is unused.
+pub const UNUSED_SHARE: f64 = 0.01;
+
+/// What one phase change revived.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Revival {
+    /// Index of the phase that starts here.
+    pub phase: usize,
+    /// (unused slot, the slot it became a copy of), in the order applied.
+    pub copies: Vec<(usize, usize)>,
+    /// Segments of the scoring trajectories per slot, before the copies.
+    pub uses: Vec<usize>,
+}
+
+/// At the change to `phase`: the test model segments the new phase's scoring
+/// trajectories; each unused slot takes a copy of a used one in the
+/// parameters, Adam's moments and the average of `state`.
+pub fn revive_unused(setup: &mut Setup, state: &mut State, phase: usize) -> Revival {
+    setup.model.store = state.test_params().clone();
+    let w = setup.model.tensors(&dfdx::prelude::Cpu::default());
+    let rows = setup.train.spread(RESTART_SCORE_ROWS);
+    let segs = evaluation::segment_all(&setup.model, &w, &rows, setup.priors());
+    let (uses, error) = slot_use(&segs, &rows.x, rows.dim, setup.cfg.model.skills);
+    let copies = plan(&uses, &error);
+    for &(to, from) in &copies {
+        let entries = setup.model.slot_copies(from, to);
+        copy_in_store(&mut state.params, &entries);
+        copy_in_buffers(&mut state.optimiser.m, &entries);
+        copy_in_buffers(&mut state.optimiser.v, &entries);
+        if let Some(avg) = &mut state.ema {
+            copy_in_store(avg, &entries);
+        }
+    }
+    let said: Vec<String> = copies
+        .iter()
+        .map(|(to, from)| format!("{} <- {}", to + 1, from + 1))
+        .collect();
+    eprintln!(
+        "phase {phase}: segments per skill {uses:?}; revived {}",
+        if said.is_empty() {
+            "none".into()
+        } else {
+            said.join(", ")
+        }
+    );
+    Revival {
+        phase,
+        copies,
+        uses,
+    }
+}
+
+/// Per slot: how many segments use it, and the squared error of the canvas
+/// summed over their steps (`x`: the trajectories in the canvas's units).
+fn slot_use(segs: &[Segmentation], x: &[f32], dim: usize, skills: usize) -> (Vec<usize>, Vec<f64>) {
+    let mut uses = vec![0; skills];
+    let mut error = vec![0.0; skills];
+    for (r, seg) in segs.iter().enumerate() {
+        let row = seg.canvas.len();
+        let steps = row / dim;
+        let tau = &x[r * row..(r + 1) * row];
+        let last = (steps - 1) as f32;
+        for &(a, b, k) in &seg.segments {
+            let (s, e) = ((a * last).round() as usize, (b * last).round() as usize);
+            let span = s * dim..((e + 1).min(steps)) * dim;
+            uses[k] += 1;
+            error[k] += span
+                .map(|i| (seg.canvas[i] as f64 - tau[i] as f64).powi(2))
+                .sum::<f64>();
+        }
+    }
+    (uses, error)
+}
+
+/// (unused slot, source) pairs: the used slots are sources in the order of
+/// their error, largest first, cycling if more slots are unused than used.
+fn plan(uses: &[usize], error: &[f64]) -> Vec<(usize, usize)> {
+    let total: usize = uses.iter().sum();
+    let unused = |k: &usize| (uses[*k] as f64) < UNUSED_SHARE * total as f64;
+    let (idle, mut used): (Vec<usize>, Vec<usize>) = (0..uses.len()).partition(unused);
+    used.sort_by(|&a, &b| error[b].total_cmp(&error[a]).then(a.cmp(&b)));
+    idle.into_iter().zip(used.into_iter().cycle()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unused_slots_copy_the_worst_fitting_used_ones_in_turn() {
+        // Slot 2 is unused, slot 4 is below 1 % (1 of 401), slot 5 has none.
+        let uses = [100, 150, 0, 150, 1, 0];
+        let error = [5.0, 30.0, 0.0, 12.0, 99.0, 0.0];
+        assert_eq!(plan(&uses, &error), vec![(2, 1), (4, 3), (5, 0)]);
+        // Everything used: nothing to revive; nothing used: nothing to copy from.
+        assert!(plan(&[10, 10, 10], &[1.0, 2.0, 3.0]).is_empty());
+        assert!(plan(&[0, 0], &[0.0, 0.0]).is_empty());
+    }
+
+    #[test]
+    fn slot_use_counts_segments_and_their_squared_error() {
+        // T = 5, D = 1: segment [0, 0.5] (steps 0..=2) skill 1, [0.5, 1] (steps 2..=4) skill 0.
+        let seg = Segmentation {
+            segments: vec![(0.0, 0.5, 1), (0.5, 1.0, 0)],
+            canvas: vec![0.0, 1.0, 1.0, 0.0, 0.0],
+        };
+        let x = [0.0, 0.0, 2.0, 0.0, 3.0];
+        let (uses, error) = slot_use(&[seg], &x, 1, 3);
+        assert_eq!(uses, vec![1, 1, 0]);
+        assert_eq!(error, vec![1.0 + 0.0 + 9.0, 0.0 + 1.0 + 1.0, 0.0]);
+    }
+}
