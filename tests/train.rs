@@ -474,7 +474,10 @@ fn unused_skills_are_revived_at_phase_changes_and_the_run_repeats_exactly() {
     let log = train_ok(&on, &a);
     train_ok(&on, &b);
     train_ok(&off, &c);
-    assert!(log.contains("phase 1: segments per skill"), "{log}");
+    assert!(
+        log.contains("start of phase 2: segments per skill"),
+        "{log}"
+    );
     let text = std::fs::read_to_string(a.join("summary.json")).unwrap();
     let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
     let records = summary["revived"].as_array().expect("revived");

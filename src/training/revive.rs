@@ -20,7 +20,7 @@ pub const UNUSED_SHARE: f64 = 0.01;
 /// What one phase change revived.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Revival {
-    /// Index of the phase that starts here.
+    /// Index (from 0) of the `train.phases` entry that starts here.
     pub phase: usize,
     /// (unused slot, the slot it became a copy of), in the order applied.
     pub copies: Vec<(usize, usize)>,
@@ -47,12 +47,15 @@ pub fn revive_unused(setup: &mut Setup, state: &mut State, phase: usize) -> Revi
             copy_in_store(avg, &entries);
         }
     }
+    // Said as `skid library` numbers skills and as the docs number phases, from 1.
     let said: Vec<String> = copies
         .iter()
-        .map(|(to, from)| format!("{} <- {}", to + 1, from + 1))
+        .map(|(to, from)| format!("skill {} as a copy of skill {}", to + 1, from + 1))
         .collect();
     eprintln!(
-        "phase {phase}: segments per skill {uses:?}; revived {}",
+        "start of phase {}: segments per skill (1..{}) {uses:?}; revived {}",
+        phase + 1,
+        uses.len(),
         if said.is_empty() {
             "none".into()
         } else {
