@@ -18,6 +18,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use skid::apply::load::TrainedRun;
+use skid::data::resample::resample;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -122,27 +123,27 @@ fn templates(
             .as_ref()
             .ok_or("test trajectory without ground truth")?;
         let steps = traj.values.len() / dim;
+        let times: Vec<f64> = (0..steps).map(|t| t as f64).collect();
+        let values: Vec<f64> = traj.values.iter().map(|&v| v as f64).collect();
         let mut edges = vec![0];
         edges.extend(&gt.boundaries);
         edges.push(steps - 1);
+        let mut path = Vec::new();
         for (w, &k) in edges.windows(2).zip(&gt.skills) {
             if sums.len() <= k {
                 sums.resize(k + 1, (vec![0.0; l * dim], 0));
             }
+            resample(
+                &times,
+                &values,
+                dim,
+                [w[0] as f64, w[1] as f64],
+                l,
+                &mut path,
+            );
             let (sum, n) = &mut sums[k];
             *n += 1;
-            for i in 0..l {
-                let u = w[0] as f64 + (w[1] - w[0]) as f64 * i as f64 / (l - 1) as f64;
-                let j = (u as usize).min(steps - 2);
-                let f = u - j as f64;
-                for d in 0..dim {
-                    let (a, b) = (
-                        traj.values[j * dim + d] as f64,
-                        traj.values[(j + 1) * dim + d] as f64,
-                    );
-                    sum[i * dim + d] += a + (b - a) * f;
-                }
-            }
+            sum.iter_mut().zip(&path).for_each(|(s, v)| *s += v);
         }
     }
     Ok(sums
