@@ -263,6 +263,14 @@ pub struct TrainConfig {
     /// config while off. Not in the paper: docs/model.md, "Reviving unused skills".
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub revive_unused: bool,
+    /// Every this many iterations (0: never), the same revival as
+    /// `revive_unused` on the current training data, phases or not: a slot
+    /// that falls out of use late in a phase (continuous learning's phase 3)
+    /// or was never used (teaching's dead slots) is given a copy of the
+    /// worst-fitting skill. Left out of the serialised config while 0. Not in
+    /// the paper: docs/model.md, "Reviving unused skills".
+    #[serde(skip_serializing_if = "is_zero_iterations")]
+    pub revive_every: u64,
 }
 
 /// The terms inside the IWAE bound (`train.iwae`).
@@ -367,6 +375,13 @@ impl Restarts {
 /// Phases start at 0, in increasing order, before the end of training, each
 /// with at least one skill; restart candidates stay inside the first phase.
 fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
+    if t.revive_every > t.iterations {
+        return Err(bad(
+            "train.revive_every",
+            t.revive_every,
+            "is longer than train.iterations, so it never acts: give fewer iterations, or 0 (off)",
+        ));
+    }
     if t.revive_unused && t.phases.len() < 2 {
         return Err(bad(
             "train.revive_unused",
@@ -436,6 +451,10 @@ fn is_zero_count(v: &usize) -> bool {
     *v == 0
 }
 
+fn is_zero_iterations(v: &u64) -> bool {
+    *v == 0
+}
+
 impl Default for TrainConfig {
     fn default() -> Self {
         Self {
@@ -463,6 +482,7 @@ impl Default for TrainConfig {
             kl_d: KlD::Sum,
             iwae: Iwae::Joint,
             revive_unused: false,
+            revive_every: 0,
         }
     }
 }
@@ -598,8 +618,6 @@ fn bad(field: &str, value: impl std::fmt::Display, fix: &str) -> ConfigError {
 }
 
 impl RunConfig {
-    /// The config as JSON with every key a spec may set, including the
-    /// optional ones the plain serialisation leaves out while they are off.
     /// Train `iterations` iterations with every schedule shortened in proportion
     /// (Table I's schedules span the whole run), so a quick look is the same
     /// experiment compressed (`--iterations` of `skid run` and `skid train`).
@@ -614,9 +632,14 @@ impl RunConfig {
         for p in &mut t.phases {
             p.start = scale(p.start);
         }
+        if t.revive_every > 0 {
+            t.revive_every = scale(t.revive_every).max(1);
+        }
         t.iterations = iterations;
     }
 
+    /// The config as JSON with every key a spec may set, including the
+    /// optional ones the plain serialisation leaves out while they are off.
     pub fn to_full_json(&self) -> serde_json::Value {
         let mut v = serde_json::to_value(self).expect("a RunConfig serialises to JSON");
         v["train"]["ema"] = serde_json::json!(self.train.ema);
@@ -632,6 +655,7 @@ impl RunConfig {
         v["train"]["iwae"] =
             serde_json::to_value(self.train.iwae).expect("Iwae serialises to JSON");
         v["train"]["revive_unused"] = serde_json::json!(self.train.revive_unused);
+        v["train"]["revive_every"] = serde_json::json!(self.train.revive_every);
         v["model"]["skill_sample"] =
             serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
         v["model"]["preprocess"] =
@@ -1011,6 +1035,11 @@ mod tests {
             }),
             None
         );
+        assert_eq!(field(|t| t.revive_every = 1000), None);
+        assert_eq!(
+            field(|t| t.revive_every = 30_001).as_deref(),
+            Some("train.revive_every")
+        );
         assert_eq!(field(|t| t.validation = 1000), None);
         assert_eq!(
             field(|t| {
@@ -1039,6 +1068,7 @@ mod tests {
         assert!(plain["train"].get("kl_d").is_none());
         assert!(plain["train"].get("iwae").is_none());
         assert!(plain["train"].get("revive_unused").is_none());
+        assert!(plain["train"].get("revive_every").is_none());
         assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
         assert_eq!(full["method"], "skid");
@@ -1051,6 +1081,7 @@ mod tests {
         assert_eq!(full["train"]["kl_d"], "sum");
         assert_eq!(full["train"]["iwae"], "joint");
         assert_eq!(full["train"]["revive_unused"], false);
+        assert_eq!(full["train"]["revive_every"], 0);
         let back: RunConfig = serde_json::from_value(full).unwrap();
         assert_eq!(back, c);
         let mut on = c.clone();
@@ -1090,6 +1121,11 @@ mod tests {
         assert_eq!(
             serde_json::to_value(&on).unwrap()["train"]["revive_unused"],
             true
+        );
+        on.train.revive_every = 1000;
+        assert_eq!(
+            serde_json::to_value(&on).unwrap()["train"]["revive_every"],
+            1000
         );
     }
 }

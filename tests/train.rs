@@ -513,6 +513,48 @@ fn unused_skills_are_revived_at_phase_changes_and_the_run_repeats_exactly() {
     );
 }
 
+/// `train.revive_every` checks every N iterations without phases, says so,
+/// records the iteration, and repeats exactly.
+#[test]
+fn revive_every_checks_at_its_iterations_and_the_run_repeats_exactly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tiny_config(tmp.path(), |c| {
+        c["train"]["revive_every"] = 8.into();
+    });
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let log = train_ok(&cfg, &a);
+    train_ok(&cfg, &b);
+    assert!(log.contains("iteration 8: segments per skill"), "{log}");
+    assert!(log.contains("iteration 16: segments per skill"), "{log}");
+    let text = std::fs::read_to_string(a.join("summary.json")).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let records = summary["revived"].as_array().expect("revived");
+    let at: Vec<u64> = records
+        .iter()
+        .map(|r| r["iteration"].as_u64().unwrap())
+        .collect();
+    assert_eq!(at, vec![8, 16], "{records:?}");
+    let mut copied = 0;
+    for r in records {
+        assert_eq!(r["phase"], 0);
+        let uses: Vec<u64> = serde_json::from_value(r["uses"].clone()).unwrap();
+        let total: u64 = uses.iter().sum();
+        for pair in r["copies"].as_array().unwrap() {
+            let to = pair[0].as_u64().unwrap() as usize;
+            assert!((uses[to] as f64) < 0.01 * total as f64, "{r}");
+            copied += 1;
+        }
+    }
+    assert!(copied > 0, "no slot was unused in {records:?}");
+    for f in ["summary.json", "curve.csv", "params.safetensors"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+}
+
 /// curve.csv of a tiny run of `iterations` steps, evaluated after each, with
 /// `train.<key>: value`, trained in `root/<value>`.
 fn tiny_step_curve(root: &Path, iterations: u64, key: &str, value: &str) -> String {

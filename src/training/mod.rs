@@ -556,16 +556,20 @@ fn run_until(
         stop_if_interrupted(setup, state, opts, phase)?;
         // Continuous learning: at a phase change, store the finished phase's
         // model and switch the training data.
-        if let Some(k) = setup
+        let change = setup
             .phase_for(state.iteration)
-            .filter(|&k| k != setup.phase)
-        {
+            .filter(|&k| k != setup.phase);
+        if change.is_none() && revive::due(t.revive_every, state.iteration) {
+            let revival = revive::revive_unused(setup, state, setup.phase, Some(state.iteration));
+            state.revived.push(revival);
+        }
+        if let Some(k) = change {
             let eval = setup.evaluate(state);
             outputs::write_phase(opts.out_dir, setup.phase, setup, &eval)?;
             setup.enter_phase(k)?;
             batcher = Batcher::new(setup.train.n, t.batch, derive_seed(t.seed, 1000 + k as u64))?;
-            if t.revive_unused {
-                let revival = revive::revive_unused(setup, state, k);
+            if t.revive_unused || revive::due(t.revive_every, state.iteration) {
+                let revival = revive::revive_unused(setup, state, k, None);
                 state.revived.push(revival);
             }
             if t.restarts.at_phases {

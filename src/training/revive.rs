@@ -1,5 +1,5 @@
-//! `train.revive_unused` (issue 19, continuous learning; docs/model.md,
-//! "Reviving unused skills"). Not in the paper.
+//! `train.revive_unused` and `train.revive_every` (issue 19, continuous
+//! learning; docs/model.md, "Reviving unused skills"). Not in the paper.
 //!
 //! With the canvas IWAE, continuous learning segments every phase right but
 //! leaves library slots that no segment uses while phase 3's new skills are
@@ -7,6 +7,8 @@
 //! becomes a copy of the slot whose segments fit worst, the empty-cluster
 //! remedy of k-means and of vector-quantised codebooks: the two copies then
 //! split what the one covered, as the Gumbel noise sends segments to either.
+//! `revive_every` makes the same check every N iterations, for slots that fall
+//! out of use after a phase has started (or, without phases, never had one).
 
 use serde::{Deserialize, Serialize};
 
@@ -17,21 +19,38 @@ use crate::model::slots::{copy_in_buffers, copy_in_store};
 /// A slot given fewer than this share of the new phase's segments is unused.
 pub const UNUSED_SHARE: f64 = 0.01;
 
-/// What one phase change revived.
+/// What one phase change (or one `train.revive_every` check) revived.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Revival {
-    /// Index (from 0) of the `train.phases` entry that starts here.
+    /// Index (from 0) of the `train.phases` entry that starts here (or runs:
+    /// 0 without phases).
     pub phase: usize,
+    /// The iteration of a `train.revive_every` check; none at a phase change.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iteration: Option<u64>,
     /// (unused slot, the slot it became a copy of), in the order applied.
     pub copies: Vec<(usize, usize)>,
     /// Segments of the scoring trajectories per slot, before the copies.
     pub uses: Vec<usize>,
 }
 
-/// At the change to `phase`: the test model segments the new phase's scoring
-/// trajectories; each unused slot takes a copy of a used one in the
-/// parameters, Adam's moments and the average of `state`.
-pub fn revive_unused(setup: &mut Setup, state: &mut State, phase: usize) -> Revival {
+/// Whether `train.revive_every` (0: off) checks before the step after
+/// `iteration` iterations. Checked at the top of the training loop, as phase
+/// changes are, so a run resumed from a checkpoint revives where it would have.
+pub fn due(every: u64, iteration: u64) -> bool {
+    every > 0 && iteration > 0 && iteration.is_multiple_of(every)
+}
+
+/// At the change to `phase` (`iteration`: none), or at a `train.revive_every`
+/// check inside it: the test model segments the phase's scoring trajectories;
+/// each unused slot takes a copy of a used one in the parameters, Adam's
+/// moments and the average of `state`.
+pub fn revive_unused(
+    setup: &mut Setup,
+    state: &mut State,
+    phase: usize,
+    iteration: Option<u64>,
+) -> Revival {
     setup.model.store = state.test_params().clone();
     let w = setup.model.tensors(&dfdx::prelude::Cpu::default());
     let rows = setup.train.spread(RESTART_SCORE_ROWS);
@@ -52,9 +71,12 @@ pub fn revive_unused(setup: &mut Setup, state: &mut State, phase: usize) -> Revi
         .iter()
         .map(|(to, from)| format!("skill {} as a copy of skill {}", to + 1, from + 1))
         .collect();
+    let when = match iteration {
+        None => format!("start of phase {}", phase + 1),
+        Some(i) => format!("iteration {i}"),
+    };
     eprintln!(
-        "start of phase {}: segments per skill (1..{}) {uses:?}; revived {}",
-        phase + 1,
+        "{when}: segments per skill (1..{}) {uses:?}; revived {}",
         uses.len(),
         if said.is_empty() {
             "none".into()
@@ -64,6 +86,7 @@ pub fn revive_unused(setup: &mut Setup, state: &mut State, phase: usize) -> Revi
     );
     Revival {
         phase,
+        iteration,
         copies,
         uses,
     }
@@ -114,6 +137,13 @@ mod tests {
         // Everything used: nothing to revive; nothing used: nothing to copy from.
         assert!(plan(&[10, 10, 10], &[1.0, 2.0, 3.0]).is_empty());
         assert!(plan(&[0, 0], &[0.0, 0.0]).is_empty());
+    }
+
+    #[test]
+    fn revive_every_is_due_at_its_multiples_after_the_start() {
+        assert!(!due(0, 0) && !due(0, 1000));
+        assert!(!due(500, 0) && !due(500, 499) && !due(500, 501));
+        assert!(due(500, 500) && due(500, 1000));
     }
 
     #[test]
