@@ -109,12 +109,11 @@ mod tests {
         (0..n).map(|_| rng.gen_range(-1.0..1.0)).collect()
     }
 
+    /// A scalar function of an (m, n) tensor on the tape.
+    type Scalar<'a> = dyn Fn(T2<F, OwnedTape<F, Cpu>>) -> T0<F, OwnedTape<F, Cpu>> + 'a;
+
     /// Checks dfdx's gradient of `f` at `x` (shape (m, n)) against central differences.
-    fn check(
-        f: &dyn Fn(T2<F, OwnedTape<F, Cpu>>) -> T0<F, OwnedTape<F, Cpu>>,
-        x: &[F],
-        shape: (usize, usize),
-    ) {
+    fn check(f: &Scalar, x: &[F], shape: (usize, usize)) {
         let dev = Cpu::default();
         let t = dev.tensor_from_vec(x.to_vec(), shape);
         let grads = f(t.retaped::<OwnedTape<F, Cpu>>()).backward();

@@ -278,7 +278,7 @@ fn gemm_kc(bytes: usize, ways: usize, line: usize) -> usize {
     let c_lhs = GEMM_F32_MR * sizeof / gcd;
     let c_rhs = GEMM_F32_NR * kc_0 * sizeof / (line * sets);
     let multiplier = ways / (c_lhs + c_rhs);
-    let auto_kc = (kc_0 * multiplier.next_power_of_two()).max(512).min(DEEP);
+    let auto_kc = (kc_0 * multiplier.next_power_of_two()).clamp(512, DEEP);
     DEEP.div_ceil(DEEP.div_ceil(auto_kc))
 }
 

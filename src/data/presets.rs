@@ -306,15 +306,13 @@ impl TeachingConfig {
             1,
             "make at least 1 training trajectory per box count",
         )?;
-        if self.test_per_count > 0 {
-            if self.test_demonstrations != 0 {
-                at_least(
-                    "data.source.test_demonstrations",
-                    self.test_demonstrations,
-                    counts,
-                    "a test set needs one held-out demonstration per box count, or 0 to augment the training demonstrations",
-                )?;
-            }
+        if self.test_per_count > 0 && self.test_demonstrations != 0 {
+            at_least(
+                "data.source.test_demonstrations",
+                self.test_demonstrations,
+                counts,
+                "a test set needs one held-out demonstration per box count, or 0 to augment the training demonstrations",
+            )?;
         }
         positive("data.source.carry_slowdown", self.carry_slowdown, "factor")?;
         range("data.source.edge_dwell", self.edge_dwell, 0.0, "[0.1, 0.4]")?;

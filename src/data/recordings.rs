@@ -2,10 +2,11 @@
 //! sample, columns `demonstration id, time (or step), one per dimension`, and the
 //! optional ground-truth columns `segment` and `skill`.
 //!
-//! Every problem is reported with its row (1-based line number, the header is row
-//! 1) and column before anything is trained, so a bad file costs seconds, not a run.
-//! Loading resamples each demonstration to T steps and, when asked, augments it
-//! exactly as the stand-ins are augmented. The format is in `docs/data.md`.
+//! Every problem is reported with its row (1-based line number; the header is
+//! row 1) and column before anything is trained, so a bad file costs seconds,
+//! not a run. Loading resamples each demonstration to T steps and, when asked,
+//! augments it exactly as the stand-ins are augmented. The format is in
+//! `docs/data.md`.
 
 use std::fmt;
 use std::path::Path;
@@ -602,6 +603,9 @@ fn whole_base(cfg: &DataConfig, csv: &CsvConfig, l: &Loaded) -> Result<Base, Csv
     })
 }
 
+/// Training bases, test bases, and the training cuts' durations.
+type CutSets = (Vec<Base>, Vec<Base>, Vec<f64>);
+
 /// (train, test) bases and the training cuts' durations: training cuts from the
 /// training recordings; test cuts from the test recordings (from the training
 /// recordings when none is held out), or without `test_count` the test
@@ -612,7 +616,7 @@ fn cut_sets(
     cuts: &CutsConfig,
     train: &[&Loaded],
     test: &[&Loaded],
-) -> Result<(Vec<Base>, Vec<Base>, Vec<f64>), CsvError> {
+) -> Result<CutSets, CsvError> {
     let mut cut_from = train.to_vec();
     if cuts.test_count.is_some() {
         cut_from.extend(test.iter().copied());

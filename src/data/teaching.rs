@@ -131,7 +131,7 @@ pub fn demonstrate(teach: &TeachingConfig, i: usize, rng: &mut Pcg64) -> Recordi
     let visits = box_moves(rng, teach.goals.len(), k);
     // Movement 0, 2, 4, ... carries a box; 1, 3, ... reaches for the next one.
     let slowdown = |m: usize| {
-        if m % 2 == 0 {
+        if m.is_multiple_of(2) {
             teach.carry_slowdown
         } else {
             1.0

@@ -630,7 +630,7 @@ mod tests {
                 .map(|_| rng.gen_range(0.0..199.0))
                 .collect();
             let points: Vec<[usize; 2]> = t.iter().map(|&b| [b, b]).collect();
-            let a = boundary_f1(&[p.clone()], &[t.clone()], 5.0);
+            let a = boundary_f1(std::slice::from_ref(&p), std::slice::from_ref(&t), 5.0);
             let b = rest_boundary_f1(&[p], &[t], &[points], 5.0);
             assert_eq!(a, b);
         }

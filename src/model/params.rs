@@ -93,7 +93,7 @@ impl ParamStore {
             offset = end;
         }
         let mut head = serde_json::to_vec(&header).expect("header serialises");
-        while head.len() % 8 != 0 {
+        while !head.len().is_multiple_of(8) {
             head.push(b' ');
         }
         let mut out = (head.len() as u64).to_le_bytes().to_vec();

@@ -106,7 +106,7 @@ fn strings(df: &DataFrame, name: &str) -> anyhow::Result<Vec<String>> {
     let c = column(df, name)?;
     let c = c.cast(&DataType::String)?;
     let s = c.str()?;
-    if s.null_count() == s.len() && s.len() > 0 {
+    if s.null_count() == s.len() && !s.is_empty() {
         bail!("column `{name}` is empty");
     }
     Ok((0..s.len())

@@ -437,7 +437,7 @@ impl Contest {
         let score = Some(setup.restart_score(&state)).filter(|s| !s.is_nan());
         let score = score.unwrap_or(f64::NEG_INFINITY);
         self.scores.push(score);
-        if self.best.as_ref().map_or(true, |(b, _, _)| score > *b) {
+        if self.best.as_ref().is_none_or(|(b, _, _)| score > *b) {
             self.best = Some((score, c, state));
         }
     }
@@ -595,7 +595,7 @@ fn run_until(
 
         // Evaluate and log.
         let mut test_ll = None;
-        if state.iteration % t.eval_every == 0 || state.iteration == t.iterations {
+        if state.iteration.is_multiple_of(t.eval_every) || state.iteration == t.iterations {
             let eval = setup.evaluate(state);
             guard::check(Term::TestLl, eval.metrics.test_ll, state.iteration)
                 .with_context(|| format!("evaluation after iteration {}", state.iteration))?;
@@ -622,7 +622,7 @@ fn run_until(
         // Checkpoint.
         if let (Some(dir), true) = (opts.checkpoint_dir, phase.checkpoints) {
             if opts.checkpoint_every > 0
-                && state.iteration % opts.checkpoint_every == 0
+                && state.iteration.is_multiple_of(opts.checkpoint_every)
                 && state.iteration < t.iterations
             {
                 checkpoint::save(dir, &setup.cfg, state)?;
