@@ -6,7 +6,8 @@
 //! miscounted"), (2) how many trajectories have their last true boundary past
 //! t_eps, (3) for each pair of consecutive true skills (goal a → b → c), how
 //! often a predicted boundary falls inside the rest between them (±5 steps)
-//! and the rest's length.
+//! and the rest's length, and for the rests missed, where the nearest
+//! predicted boundary lies (steps before the rest's start or after its end).
 //! Run: `cargo run --release --example missed_boundaries -- results/<spec>/<job>`
 //! (optionally `params-selected.safetensors` as the second argument).
 
@@ -30,6 +31,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut counts: BTreeMap<(usize, usize), usize> = BTreeMap::new();
     // (goal before, goal at the boundary, goal after) -> (hit, total, rest steps summed)
     let mut pairs: BTreeMap<(usize, usize, usize), (usize, usize, usize)> = BTreeMap::new();
+    // (goal before, goal at the boundary, goal after) -> signed offsets of the
+    // nearest predicted boundary from each rest missed (< 0: before its start)
+    let mut offsets: BTreeMap<(usize, usize, usize), Vec<f64>> = BTreeMap::new();
     // (true count, predicted count) -> examples printed so far
     let mut shown: BTreeMap<(usize, usize), usize> = BTreeMap::new();
     let last_step = (run.data.steps - 1) as f32;
@@ -92,6 +96,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             e.0 += hit as usize;
             e.1 += 1;
             e.2 += r[1] - r[0] + 1;
+            if !hit {
+                let off = pred
+                    .iter()
+                    .map(|&p| outside(p, r[0] as f64, r[1] as f64))
+                    .min_by(|a, b| a.abs().total_cmp(&b.abs()));
+                if let Some(off) = off {
+                    offsets.entry(key).or_default().push(off);
+                }
+            }
         }
     }
     println!("true segments -> predicted segments: trajectories");
@@ -108,7 +121,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             *rest as f64 / *total as f64
         );
     }
+    println!("rests missed: nearest predicted boundary, steps outside the rest (median; before its start / after its end)");
+    for ((a, b, c), off) in &mut offsets {
+        off.sort_by(f64::total_cmp);
+        let before = off.iter().filter(|&&o| o < 0.0).count();
+        println!(
+            "  {a} -> {b} -> {c}: {} missed, median {:+.0}, {before} before / {} after",
+            off.len(),
+            off[off.len() / 2],
+            off.len() - before
+        );
+    }
     Ok(())
+}
+
+/// Signed distance of step `p` from the rest [lo, hi]: negative before it,
+/// positive after it, 0 inside.
+fn outside(p: f64, lo: f64, hi: f64) -> f64 {
+    if p < lo {
+        p - lo
+    } else if p > hi {
+        p - hi
+    } else {
+        0.0
+    }
 }
 
 /// A markdown row: per true segment count, the share of test trajectories
