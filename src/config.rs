@@ -271,6 +271,11 @@ pub struct TrainConfig {
     /// the paper: docs/model.md, "Reviving unused skills".
     #[serde(skip_serializing_if = "is_zero_iterations")]
     pub revive_every: u64,
+    /// A slot given fewer than this share of the segments counts as unused by
+    /// `revive_unused` and `revive_every` (default 0.01). Left out of the
+    /// serialised config at the default. docs/model.md, "Reviving unused skills".
+    #[serde(skip_serializing_if = "is_default_revive_below")]
+    pub revive_below: f64,
 }
 
 /// The terms inside the IWAE bound (`train.iwae`).
@@ -375,6 +380,13 @@ impl Restarts {
 /// Phases start at 0, in increasing order, before the end of training, each
 /// with at least one skill; restart candidates stay inside the first phase.
 fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
+    if !(t.revive_below > 0.0 && t.revive_below < 1.0) {
+        return Err(bad(
+            "train.revive_below",
+            t.revive_below,
+            "is a share of the segments: give a number in (0, 1), e.g. 0.01 (the default)",
+        ));
+    }
     if t.revive_every > t.iterations {
         return Err(bad(
             "train.revive_every",
@@ -455,6 +467,13 @@ fn is_zero_iterations(v: &u64) -> bool {
     *v == 0
 }
 
+/// `train.revive_below`'s default: under 1 % of the segments.
+pub const REVIVE_BELOW: f64 = 0.01;
+
+fn is_default_revive_below(v: &f64) -> bool {
+    *v == REVIVE_BELOW
+}
+
 impl Default for TrainConfig {
     fn default() -> Self {
         Self {
@@ -483,6 +502,7 @@ impl Default for TrainConfig {
             iwae: Iwae::Joint,
             revive_unused: false,
             revive_every: 0,
+            revive_below: REVIVE_BELOW,
         }
     }
 }
@@ -656,6 +676,7 @@ impl RunConfig {
             serde_json::to_value(self.train.iwae).expect("Iwae serialises to JSON");
         v["train"]["revive_unused"] = serde_json::json!(self.train.revive_unused);
         v["train"]["revive_every"] = serde_json::json!(self.train.revive_every);
+        v["train"]["revive_below"] = serde_json::json!(self.train.revive_below);
         v["model"]["skill_sample"] =
             serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
         v["model"]["preprocess"] =
@@ -1036,6 +1057,15 @@ mod tests {
             None
         );
         assert_eq!(field(|t| t.revive_every = 1000), None);
+        assert_eq!(field(|t| t.revive_below = 0.05), None);
+        for bad_share in [0.0, 1.0, f64::NAN] {
+            let mut c = RunConfig::preset("synthetic-1d").unwrap();
+            c.train.revive_below = bad_share;
+            assert_eq!(
+                c.validate().err().map(|e| e.field).as_deref(),
+                Some("train.revive_below")
+            );
+        }
         assert_eq!(
             field(|t| t.revive_every = 30_001).as_deref(),
             Some("train.revive_every")
@@ -1069,6 +1099,7 @@ mod tests {
         assert!(plain["train"].get("iwae").is_none());
         assert!(plain["train"].get("revive_unused").is_none());
         assert!(plain["train"].get("revive_every").is_none());
+        assert!(plain["train"].get("revive_below").is_none());
         assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
         assert_eq!(full["method"], "skid");
@@ -1082,6 +1113,7 @@ mod tests {
         assert_eq!(full["train"]["iwae"], "joint");
         assert_eq!(full["train"]["revive_unused"], false);
         assert_eq!(full["train"]["revive_every"], 0);
+        assert_eq!(full["train"]["revive_below"], 0.01);
         let back: RunConfig = serde_json::from_value(full).unwrap();
         assert_eq!(back, c);
         let mut on = c.clone();
@@ -1126,6 +1158,11 @@ mod tests {
         assert_eq!(
             serde_json::to_value(&on).unwrap()["train"]["revive_every"],
             1000
+        );
+        on.train.revive_below = 0.05;
+        assert_eq!(
+            serde_json::to_value(&on).unwrap()["train"]["revive_below"],
+            0.05
         );
     }
 }

@@ -16,9 +16,6 @@ use super::{Setup, State, RESTART_SCORE_ROWS};
 use crate::evaluation::{self, Segmentation};
 use crate::model::slots::{copy_in_buffers, copy_in_store};
 
-/// A slot given fewer than this share of the new phase's segments is unused.
-pub const UNUSED_SHARE: f64 = 0.01;
-
 /// What one phase change (or one `train.revive_every` check) revived.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Revival {
@@ -56,7 +53,7 @@ pub fn revive_unused(
     let rows = setup.train.spread(RESTART_SCORE_ROWS);
     let segs = evaluation::segment_all(&setup.model, &w, &rows, setup.priors());
     let (uses, error) = slot_use(&segs, &rows.x, rows.dim, setup.cfg.model.skills);
-    let copies = plan(&uses, &error);
+    let copies = plan(&uses, &error, setup.cfg.train.revive_below);
     for &(to, from) in &copies {
         let entries = setup.model.slot_copies(from, to);
         copy_in_store(&mut state.params, &entries);
@@ -116,9 +113,10 @@ fn slot_use(segs: &[Segmentation], x: &[f32], dim: usize, skills: usize) -> (Vec
 
 /// (unused slot, source) pairs: the used slots are sources in the order of
 /// their error, largest first, cycling if more slots are unused than used.
-fn plan(uses: &[usize], error: &[f64]) -> Vec<(usize, usize)> {
+/// A slot given fewer than `below` of all segments is unused.
+fn plan(uses: &[usize], error: &[f64], below: f64) -> Vec<(usize, usize)> {
     let total: usize = uses.iter().sum();
-    let unused = |k: &usize| (uses[*k] as f64) < UNUSED_SHARE * total as f64;
+    let unused = |k: &usize| (uses[*k] as f64) < below * total as f64;
     let (idle, mut used): (Vec<usize>, Vec<usize>) = (0..uses.len()).partition(unused);
     used.sort_by(|&a, &b| error[b].total_cmp(&error[a]).then(a.cmp(&b)));
     idle.into_iter().zip(used.into_iter().cycle()).collect()
@@ -133,10 +131,15 @@ mod tests {
         // Slot 2 is unused, slot 4 is below 1 % (1 of 401), slot 5 has none.
         let uses = [100, 150, 0, 150, 1, 0];
         let error = [5.0, 30.0, 0.0, 12.0, 99.0, 0.0];
-        assert_eq!(plan(&uses, &error), vec![(2, 1), (4, 3), (5, 0)]);
+        assert_eq!(plan(&uses, &error, 0.01), vec![(2, 1), (4, 3), (5, 0)]);
+        // At 30 %, slot 0 (100 of 401 = 25 %) is unused too, and takes the next source in turn.
+        assert_eq!(
+            plan(&uses, &error, 0.3),
+            vec![(0, 1), (2, 3), (4, 1), (5, 3)]
+        );
         // Everything used: nothing to revive; nothing used: nothing to copy from.
-        assert!(plan(&[10, 10, 10], &[1.0, 2.0, 3.0]).is_empty());
-        assert!(plan(&[0, 0], &[0.0, 0.0]).is_empty());
+        assert!(plan(&[10, 10, 10], &[1.0, 2.0, 3.0], 0.01).is_empty());
+        assert!(plan(&[0, 0], &[0.0, 0.0], 0.01).is_empty());
     }
 
     #[test]
