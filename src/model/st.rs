@@ -318,6 +318,23 @@ pub fn insert_backward<F: Float>(
     g_canvas: &[F],
     g_x_hat: &mut [F],
 ) -> (F, F) {
+    let one = F::one();
+    insert_backward_scaled(x_hat, a, b, edges, dims, (g_canvas, one, one), g_x_hat)
+}
+
+/// [`insert_backward`] with the canvas gradient given as `(v, s1, s2)`: the
+/// gradient at canvas entry i is `(v[i] · s1) · s2`, formed per step inside the
+/// window's span instead of in a (T·D) temporary per row (docs/performance.md,
+/// change 14). With `s1 = s2 = 1` it is [`insert_backward`] to the bit.
+pub fn insert_backward_scaled<F: Float>(
+    x_hat: &[F],
+    a: F,
+    b: F,
+    edges: Edges,
+    dims: Dims,
+    g_canvas: (&[F], F, F),
+    g_x_hat: &mut [F],
+) -> (F, F) {
     let args = (x_hat, a, b, edges, dims, g_canvas);
     match dims.dim {
         1 => backward_with(args, Held::<F, 1>::new(g_x_hat)),
@@ -327,11 +344,11 @@ pub fn insert_backward<F: Float>(
     }
 }
 
-type BackwardArgs<'a, F> = (&'a [F], F, F, Edges, Dims, &'a [F]);
+type BackwardArgs<'a, F> = (&'a [F], F, F, Edges, Dims, (&'a [F], F, F));
 
 /// The body of [`insert_backward`], with `g_x_hat` behind an accumulator.
 fn backward_with<F: Float, A: Accumulator<F>>(
-    (x_hat, a, b, edges, dims, g_canvas): BackwardArgs<F>,
+    (x_hat, a, b, edges, dims, (g_canvas, s1, s2)): BackwardArgs<F>,
     mut acc: A,
 ) -> (F, F) {
     let Dims { steps, sub, .. } = dims;
@@ -349,7 +366,7 @@ fn backward_with<F: Float, A: Accumulator<F>>(
         acc.select(j);
         let (mut g_w, mut g_u) = (F::zero(), F::zero());
         for d in 0..dim {
-            let g = g_canvas[t * dim + d];
+            let g = g_canvas[t * dim + d] * s1 * s2;
             let (x0, x1) = (x_hat[j * dim + d], x_hat[(j + 1) * dim + d]);
             acc.add(j, d, g * win.w * (F::one() - f), g * win.w * f);
             g_w = g_w + g * (x0 * (F::one() - f) + x1 * f);
@@ -625,30 +642,26 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
     let go = out.ghost();
     tape.add_backward_op(move |grads| {
         let g_ll = grads.get_or_alloc_mut(&go)?.to_vec();
-        let mut g_row = vec![0f32; row_out];
         for (xv, av, bv, gx, ga, gb, edges, scale) in &saved {
-            let mut g_x = vec![0f32; m * row_in];
-            let (mut g_a, mut g_b) = (vec![0f32; m], vec![0f32; m]);
+            let mut g_a = vec![0f32; m];
+            let mut g_b = vec![0f32; m];
+            // Straight into x̂'s gradient: this op runs before every other consumer
+            // of x̂ (it is created last), so the buffer holds zeros, as the zeroed
+            // copy that was added to it did; the sums are the same to the bit.
+            let g_x = grads.get_or_alloc_mut(gx)?;
             for r in (0..m).filter(|&r| scale[r] != 0.0) {
                 // d ll / d canvas = resid, times the row's upstream gradient and scale.
-                g_row
-                    .iter_mut()
-                    .zip(&resid[r * row_out..(r + 1) * row_out])
-                    .for_each(|(g, v)| *g = v * g_ll[r] * scale[r]);
-                let x_row = &xv[r * row_in..(r + 1) * row_in];
-                let (da, db) = insert_backward(
-                    x_row,
+                let g_row = (&resid[r * row_out..(r + 1) * row_out], g_ll[r], scale[r]);
+                (g_a[r], g_b[r]) = insert_backward_scaled(
+                    &xv[r * row_in..(r + 1) * row_in],
                     av[r],
                     bv[r],
                     edges[r],
                     dims,
-                    &g_row,
+                    g_row,
                     &mut g_x[r * row_in..(r + 1) * row_in],
                 );
-                g_a[r] = da;
-                g_b[r] = db;
             }
-            accumulate(grads.get_or_alloc_mut(gx)?, &g_x);
             accumulate(grads.get_or_alloc_mut(ga)?, &g_a);
             accumulate(grads.get_or_alloc_mut(gb)?, &g_b);
         }
@@ -748,7 +761,7 @@ mod tests {
                     assert_eq!(fast, general, "insert, dim {dim}, window ({a}, {b})");
                     let (mut gf, mut gg) = (vec![0.25f32; 9 * dim], vec![0.25f32; 9 * dim]);
                     let rf = insert_backward(&x_hat, a, b, edges, dims, &g_out, &mut gf);
-                    let args = (&x_hat[..], a, b, edges, dims, &g_out[..]);
+                    let args = (&x_hat[..], a, b, edges, dims, (&g_out[..], 1.0, 1.0));
                     let rg = backward_with(args, Direct { dst: &mut gg, dim });
                     assert_eq!((rf, gf), (rg, gg), "insert backward, dim {dim}, ({a}, {b})");
                     let (mut ef, mut eg) = (vec![0f32; 9 * dim], vec![0f32; 9 * dim]);
@@ -880,6 +893,104 @@ mod tests {
         let (da, _) = insert_backward(&xs[14..], 0.3131, 0.9411, edges[1], dims, &ones, &mut g_x);
         assert!((ga[1] - da).abs() < 1e-4, "{} vs {}", ga[1], da);
         assert_eq!(grads.get(&x).as_vec()[14..], g_x[..]);
+    }
+
+    /// The canvas backward, which forms `resid · g_ll · scale` per step inside the
+    /// span and adds into x̂'s gradient directly (change 14), against the per-row
+    /// (T·D) temporaries and zeroed per-segment copies it replaced: equal to the bit.
+    #[test]
+    fn canvas_backward_equals_the_per_row_temporaries_bit_for_bit() {
+        type Tp = OwnedTape<f32, Cpu>;
+        let dev = Cpu::default();
+        let dims = Dims {
+            steps: 23,
+            sub: 7,
+            dim: 2,
+        };
+        let (m, row_in, row_out) = (3, 14, 46);
+        let f = |v: Vec<f64>| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+        let xs = [f(random(m * row_in, 11)), f(random(m * row_in, 12))];
+        let x: Vec<_> = xs
+            .iter()
+            .map(|v| dev.tensor_from_vec(v.clone(), (m, row_in)))
+            .collect();
+        let bounds = [
+            vec![0.0f32; m],
+            vec![0.4137, 0.5519, 0.2],
+            vec![1.0, 0.8311, 0.6],
+        ];
+        let ab: Vec<_> = bounds
+            .iter()
+            .map(|v| dev.tensor_from_vec(v.clone(), (m, 1)))
+            .collect();
+        let edges = [
+            vec![
+                Edges {
+                    open_start: true,
+                    open_end: false
+                };
+                m
+            ],
+            vec![
+                Edges {
+                    open_start: false,
+                    open_end: true,
+                },
+                Edges {
+                    open_start: false,
+                    open_end: false,
+                },
+                Edges {
+                    open_start: false,
+                    open_end: false,
+                },
+            ],
+        ];
+        let scales = [vec![1.0f32; m], vec![1.0, 0.0, 0.5]];
+        let segs = (0..2)
+            .map(|n| Placed {
+                x_hat: x[n].retaped::<Tp>(),
+                a: ab[n].retaped::<Tp>(),
+                b: ab[n + 1].retaped::<Tp>(),
+                edges: edges[n].clone(),
+                scale: scales[n].clone(),
+            })
+            .collect();
+        let (target, rows) = (f(random(2 * row_out, 13)), [1, 0, 1]);
+        let (ll, canvas) = canvas_log_lik(segs, &target, &rows, 0.3, dims);
+        let up = vec![0.7f32, -1.3, 2.1];
+        let grads = (ll * dev.tensor_from_vec(up.clone(), (m,)))
+            .sum()
+            .backward();
+        // The old backward: per row a (T·D) gradient, per segment a zeroed g_x.
+        let inv_var = (1.0 / (0.3f64 * 0.3)) as f32;
+        let mut want_ab = vec![vec![0f32; m]; 3];
+        for n in 0..2 {
+            let mut g_x = vec![0f32; m * row_in];
+            for r in (0..m).filter(|&r| scales[n][r] != 0.0) {
+                let t = &target[rows[r] * row_out..(rows[r] + 1) * row_out];
+                let g_row: Vec<f32> = t
+                    .iter()
+                    .zip(&canvas[r * row_out..(r + 1) * row_out])
+                    .map(|(&t, &c)| (t - c) * inv_var * up[r] * scales[n][r])
+                    .collect();
+                let (da, db) = insert_backward(
+                    &xs[n][r * row_in..(r + 1) * row_in],
+                    bounds[n][r],
+                    bounds[n + 1][r],
+                    edges[n][r],
+                    dims,
+                    &g_row,
+                    &mut g_x[r * row_in..(r + 1) * row_in],
+                );
+                want_ab[n][r] += da;
+                want_ab[n + 1][r] += db;
+            }
+            assert_eq!(grads.get(&x[n]).as_vec(), g_x, "x_hat of segment {n}");
+        }
+        for (i, want) in want_ab.iter().enumerate() {
+            assert_eq!(&grads.get(&ab[i]).as_vec(), want, "window bound {i}");
+        }
     }
 
     #[test]
