@@ -47,6 +47,17 @@ fn train_ok(cfg: &Path, out: &Path) -> String {
     stderr(&o)
 }
 
+/// Two runs of one config wrote the same summary, curve and parameters.
+fn assert_same_outputs(a: &Path, b: &Path) {
+    for f in ["summary.json", "curve.csv", "params.safetensors"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+}
+
 /// The iteration column of `dir`'s curve.csv.
 fn curve_iterations(dir: &Path) -> Vec<String> {
     let curve = std::fs::read_to_string(dir.join("curve.csv")).unwrap();
@@ -500,13 +511,7 @@ fn unused_skills_are_revived_at_phase_changes_and_the_run_repeats_exactly() {
         }
     }
     assert!(copied > 0, "no slot was unused in {records:?}");
-    for f in ["summary.json", "curve.csv", "params.safetensors"] {
-        assert_eq!(
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-            "{f}"
-        );
-    }
+    assert_same_outputs(&a, &b);
     assert_ne!(
         std::fs::read(a.join("params.safetensors")).unwrap(),
         std::fs::read(c.join("params.safetensors")).unwrap()
@@ -546,13 +551,7 @@ fn revive_every_checks_at_its_iterations_and_the_run_repeats_exactly() {
         }
     }
     assert!(copied > 0, "no slot was unused in {records:?}");
-    for f in ["summary.json", "curve.csv", "params.safetensors"] {
-        assert_eq!(
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-            "{f}"
-        );
-    }
+    assert_same_outputs(&a, &b);
 }
 
 /// curve.csv of a tiny run of `iterations` steps, evaluated after each, with
