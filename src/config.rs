@@ -257,7 +257,7 @@ pub struct TrainConfig {
     pub iwae: Iwae,
     /// Continuous learning (issue 19, question 5): at each change of
     /// `train.phases`, every library slot that the test model gives to fewer
-    /// than 1 % of the segments of the new phase's training trajectories
+    /// than `revive_below` (1 %) of the segments of the new phase's training trajectories
     /// becomes a copy of the slot whose segments are reconstructed worst, so
     /// the two can split what that slot covers. Left out of the serialised
     /// config while off. Not in the paper: docs/model.md, "Reviving unused skills".
