@@ -79,7 +79,7 @@ fn run_collect_and_verify_then_a_rerun_runs_nothing() {
         for f in [
             "curve.csv",
             "summary.json",
-            "segments.csv",
+            "segments.csv.gz",
             "library.csv",
             "job.yaml",
         ] {

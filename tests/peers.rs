@@ -56,7 +56,7 @@ fn a_velocity_minima_spec_runs_and_its_runs_table_has_skids_columns() {
         for f in [
             "summary.json",
             "curve.csv",
-            "segments.csv",
+            "segments.csv.gz",
             "library.csv",
             "conditioning.csv",
             "params.json",

@@ -153,7 +153,7 @@ fn two_runs_with_the_same_seed_are_byte_identical() {
     for f in [
         "curve.csv",
         "params.safetensors",
-        "segments.csv",
+        "segments.csv.gz",
         "library.csv",
         "conditioning.csv",
         "summary.json",
@@ -240,7 +240,7 @@ fn continuous_learning_switches_the_data_and_stores_each_phase() {
     assert!(temps[0] == temps[1] && temps[1] == temps[2], "{temps:?}");
     assert!(temps[0].parse::<f64>().unwrap() < 1.0);
     for k in 1..=3 {
-        for f in ["segments.csv", "library.csv", "conditioning.csv"] {
+        for f in ["segments.csv.gz", "library.csv", "conditioning.csv"] {
             assert!(
                 out.join(format!("phase-{k}")).join(f).exists(),
                 "phase-{k}/{f}"

@@ -20,7 +20,7 @@ metrics:
   summary.json:best.iteration: 1.0
   # Per-step values and parameters follow the trajectory, not the metric.
   curve.csv:*: .inf
-  segments.csv:*: .inf
+  segments.csv.gz:*: .inf
   library.csv:*: .inf
   conditioning.csv:*: .inf
   params.safetensors: .inf

@@ -344,7 +344,7 @@ impl JobFiles {
             .file_name()
             .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
         let read = |name: &str| {
-            let path = dir.join(name);
+            let path = crate::harness::gzip::either(dir, name);
             let fix = || {
                 "the job folder is incomplete or damaged: `skid verify` checks it, and `skid run` remakes a removed job".to_string()
             };

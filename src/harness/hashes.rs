@@ -18,12 +18,15 @@ use super::plan::hex;
 
 pub const SUMS_FILE: &str = "SHA256SUMS";
 
-/// True for the files SHA256SUMS covers: CSV and JSON.
+/// True for the files SHA256SUMS covers: CSV (also gzip-compressed, `.csv.gz`) and JSON.
 pub fn covered(path: &Path) -> bool {
-    matches!(
-        path.extension().and_then(|e| e.to_str()),
-        Some("csv" | "json")
-    )
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("csv" | "json") => true,
+        Some("gz") => path
+            .file_stem()
+            .is_some_and(|s| s.to_string_lossy().ends_with(".csv")),
+        _ => false,
+    }
 }
 
 pub fn hash_file(path: &Path) -> io::Result<String> {
@@ -40,7 +43,7 @@ pub fn hash_file(path: &Path) -> io::Result<String> {
 }
 
 /// `path` relative to `results`, with `/` separators, as SHA256SUMS names it.
-pub(crate) fn relative(results: &Path, path: &Path) -> String {
+pub fn relative(results: &Path, path: &Path) -> String {
     let rel = path.strip_prefix(results).unwrap_or(path);
     rel.components()
         .map(|c| c.as_os_str().to_string_lossy())
@@ -208,6 +211,20 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn covers_csv_json_and_gzip_csv_only() {
+        for (name, yes) in [
+            ("a/curve.csv", true),
+            ("a/summary.json", true),
+            ("a/segments.csv.gz", true),
+            ("a/params.safetensors", false),
+            ("a/notes.tar.gz", false),
+            ("a/figure.png", false),
+        ] {
+            assert_eq!(covered(Path::new(name)), yes, "{name}");
+        }
+    }
 
     fn setup() -> (tempfile::TempDir, PathBuf, PathBuf) {
         let dir = tempfile::tempdir().unwrap();

@@ -6,7 +6,7 @@
 //! expands it into jobs, [`run`] executes them through an [`executor::Executor`]
 //! with [`lock`]s and [`atomic`] writes, stops cleanly on a signal
 //! ([`interrupt`]) and marks unfinished jobs ([`status`]), [`record`] writes `job.yaml`,
-//! [`hashes`] keeps `SHA256SUMS`, [`rerun`] reproduces stored jobs, [`rescore`]
+//! [`hashes`] keeps `SHA256SUMS`, [`gzip`] compresses long tables, [`rerun`] reproduces stored jobs, [`rescore`]
 //! adds scores introduced after a job finished, [`distribution`]
 //! compares seeds across numeric platforms, and
 //! [`slurm`] plans a spec's jobs as Slurm job arrays.
@@ -15,6 +15,7 @@ pub mod atomic;
 pub mod diagnose;
 pub mod distribution;
 pub mod executor;
+pub mod gzip;
 pub mod hashes;
 pub mod interrupt;
 pub mod journal;

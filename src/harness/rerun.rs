@@ -26,7 +26,7 @@ use super::run::{run_plan, Layout, Settings};
 use super::status::Unfinished;
 
 /// Largest allowed relative difference per metric (`curve.csv:test_ll`,
-/// `summary.json:final.test_ll`, `segments.csv:*` for every column of a file,
+/// `summary.json:final.test_ll`, `segments.csv.gz:*` for every column of a file,
 /// `params.safetensors` for a binary file as a whole), with a default for the rest.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -324,7 +324,8 @@ fn metric_diffs(
     fresh: &Path,
     tol: &Tolerances,
 ) -> anyhow::Result<Vec<MetricDiff>> {
-    let values = match Path::new(name).extension().and_then(|e| e.to_str()) {
+    let plain = name.strip_suffix(".gz").unwrap_or(name);
+    let values = match Path::new(plain).extension().and_then(|e| e.to_str()) {
         Some("csv") => csv_values(stored)
             .and_then(|a| Ok((a, csv_values(fresh)?)))
             .ok(),
@@ -371,7 +372,7 @@ fn metric_diffs(
 
 /// Column name → values of a CSV file; text cells that are not numbers become NaN.
 fn csv_values(path: &Path) -> anyhow::Result<BTreeMap<String, Vec<f64>>> {
-    let text = fs::read_to_string(path)?;
+    let text = String::from_utf8(super::gzip::read(path)?)?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
     let mut cols: BTreeMap<String, Vec<f64>> =

@@ -267,16 +267,18 @@ pub fn read_curve(path: &Path) -> anyhow::Result<DataFrame> {
     Ok(DataFrame::new(df.height(), columns)?)
 }
 
-/// Reads a CSV file with a header, inferring column types from every row.
+/// Reads a CSV file with a header, inferring column types from every row;
+/// a name ending in `.gz` is decompressed first (`segments.csv.gz`).
 pub fn read_csv(path: &Path) -> anyhow::Result<DataFrame> {
-    let df = CsvReadOptions::default()
-        .with_has_header(true)
-        .with_infer_schema_length(None)
-        .try_into_reader_with_file_path(Some(path.to_path_buf()))
-        .and_then(|r| r.finish())
-        .map_err(anyhow::Error::from)
-        .with_context(|| format!("reading {}", path.display()))?;
-    Ok(df)
+    let read = || -> anyhow::Result<DataFrame> {
+        let bytes = crate::harness::gzip::read(path)?;
+        Ok(CsvReadOptions::default()
+            .with_has_header(true)
+            .with_infer_schema_length(None)
+            .into_reader_with_file_handle(std::io::Cursor::new(bytes))
+            .finish()?)
+    };
+    read().with_context(|| format!("reading {}", path.display()))
 }
 
 /// The bytes of `df` as CSV (header, `,`, shortest round-trip floats).

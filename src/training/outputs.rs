@@ -273,11 +273,15 @@ fn write_run(
     )
 }
 
+/// The test model's segmentations, gzip-compressed: the largest table of a
+/// run (docs/harness.md, "Compressed segments").
+pub const SEGMENTS: &str = "segments.csv.gz";
+
 /// The test model's segmentations, library and conditioning.
 fn write_snapshot(dir: &Path, data: (&Dataset, &Standardizer), eval: &Evaluation) -> Result<()> {
     write_atomic(
-        &dir.join("segments.csv"),
-        segments_csv(data, eval).as_bytes(),
+        &dir.join(SEGMENTS),
+        &crate::harness::gzip::compress(segments_csv(data, eval).as_bytes()),
     )?;
     write_atomic(
         &dir.join("library.csv"),
