@@ -7,7 +7,11 @@
 //! t_eps, (3) for each pair of consecutive true skills (goal a → b → c), how
 //! often a predicted boundary falls inside the rest between them (±5 steps)
 //! and the rest's length, and for the rests missed, where the nearest
-//! predicted boundary lies (steps before the rest's start or after its end).
+//! predicted boundary lies (steps before the rest's start or after its end),
+//! (4) on the HRI stand-in, rests found and missed by whether the move into
+//! the rest hesitated (`data::human::Performance::hesitated`, through
+//! `data::hri::test_origins`), with the nearest predicted boundary of each
+//! rest missed.
 //! Run: `cargo run --release --example missed_boundaries -- results/<spec>/<job>`
 //! (optionally `params-selected.safetensors` as the second argument).
 
@@ -15,6 +19,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use skid::apply::load::TrainedRun;
+use skid::data::{hri, DataSource};
 use skid::evaluation::{boundaries, BOUNDARY_TOLERANCE};
 
 /// Miscounted trajectories printed per (true count, predicted count).
@@ -40,7 +45,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t_eps = run.cfg.model.t_eps;
     // true count -> (last true boundary at or past t_eps, all)
     let mut late: BTreeMap<usize, (usize, usize)> = BTreeMap::new();
-    for (seg, traj) in segs.iter().zip(&run.data.test) {
+    let origins = match &run.cfg.data.source {
+        DataSource::HriStandin(h) => Some(hri::test_origins(&run.cfg.data, h)),
+        _ => None,
+    };
+    // move into the rest hesitated -> (found, all, offsets of the rests missed)
+    let mut by_hesitation: BTreeMap<bool, (usize, usize, Vec<f64>)> = BTreeMap::new();
+    for (n, (seg, traj)) in segs.iter().zip(&run.data.test).enumerate() {
         let gt = traj
             .truth
             .as_ref()
@@ -96,13 +107,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             e.0 += hit as usize;
             e.1 += 1;
             e.2 += r[1] - r[0] + 1;
-            if !hit {
-                let off = pred
-                    .iter()
-                    .map(|&p| outside(p, r[0] as f64, r[1] as f64))
-                    .min_by(|a, b| a.abs().total_cmp(&b.abs()));
-                if let Some(off) = off {
-                    offsets.entry(key).or_default().push(off);
+            let off = pred
+                .iter()
+                .map(|&p| outside(p, r[0] as f64, r[1] as f64))
+                .min_by(|a, b| a.abs().total_cmp(&b.abs()));
+            if let (false, Some(off)) = (hit, off) {
+                offsets.entry(key).or_default().push(off);
+            }
+            if let Some((runs, cuts)) = &origins {
+                // Boundary i of a cut is the rest after its move first + i.
+                let c = cuts[n];
+                let h = by_hesitation
+                    .entry(runs[c.run].hesitated[c.first + i])
+                    .or_default();
+                h.0 += hit as usize;
+                h.1 += 1;
+                if let (false, Some(off)) = (hit, off) {
+                    h.2.push(off);
                 }
             }
         }
@@ -129,6 +150,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "  {a} -> {b} -> {c}: {} missed, median {:+.0}, {before} before / {} after",
             off.len(),
             off[off.len() / 2],
+            off.len() - before
+        );
+    }
+    if !by_hesitation.is_empty() {
+        println!("rests by the move into them: found / all; rests missed: nearest predicted boundary (median, before / after)");
+    }
+    for (hesitated, (hit, all, off)) in &mut by_hesitation {
+        off.sort_by(f64::total_cmp);
+        let before = off.iter().filter(|&&o| o < 0.0).count();
+        println!(
+            "  {}: {hit} / {all} ({:.2}); {} missed with a boundary nearby, median {:+.0}, {before} before / {} after",
+            if *hesitated { "hesitating move" } else { "smooth move" },
+            *hit as f64 / *all as f64,
+            off.len(),
+            off.get(off.len() / 2).copied().unwrap_or(f64::NAN),
             off.len() - before
         );
     }

@@ -396,3 +396,38 @@ fn stand_in_rests_hold_their_boundaries_and_the_hand_is_still_in_them() {
         .iter()
         .all(|t| t.truth.as_ref().unwrap().rests.is_none()));
 }
+
+/// Issue 19's diagnostics: `hri::test_origins` names, for every HRI test
+/// trajectory, the cut it came from, under both test splits: the cut's goals
+/// give the trajectory's true skills, and its boundaries are the cut's inner
+/// visits. About a quarter of the moves hesitate (`hesitation_probability`).
+#[test]
+fn hri_test_origins_give_each_test_trajectory_its_cut_and_hesitations() {
+    for held_out in [2, 0] {
+        let mut cfg = small("hri-2d-standin");
+        let DataSource::HriStandin(h) = &mut cfg.source else {
+            unreachable!()
+        };
+        h.test_executions = held_out;
+        let hri = h.clone();
+        let data = generate(&cfg).unwrap();
+        let (runs, origins) = skid::data::hri::test_origins(&cfg, &hri);
+        assert_eq!(origins.len(), data.test.len());
+        let g = hri.goals.len();
+        for (t, c) in data.test.iter().zip(&origins) {
+            let gt = t.truth.as_ref().unwrap();
+            let goals = &runs[c.run].goals[c.first..c.first + c.goals];
+            let skills: Vec<usize> = goals.windows(2).map(|w| skill_id(w[0], w[1], g)).collect();
+            assert_eq!(gt.skills, skills, "split {held_out}: cut {c:?}");
+            assert_eq!(gt.boundaries.len(), c.goals - 2, "split {held_out}");
+        }
+        let moves: Vec<bool> = runs.iter().flat_map(|r| r.hesitated.clone()).collect();
+        assert!(runs.iter().all(|r| r.hesitated.len() + 1 == r.goals.len()));
+        let share = moves.iter().filter(|&&h| h).count() as f64 / moves.len() as f64;
+        assert!(
+            (hri.human.hesitation_probability - share).abs() < 0.1,
+            "{share} of {} moves hesitate",
+            moves.len()
+        );
+    }
+}

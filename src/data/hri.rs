@@ -101,12 +101,10 @@ pub fn generate_hri(cfg: &DataConfig, hri: &HriConfig) -> Dataset {
     let d_min = min_distance(&hri.goals);
     let augmenter = Augmenter::with_max_std(cfg.steps, hri.augmentation_std * d_min);
     let split = |domain: u64, executions: usize, cuts: usize, count: usize, index: u64| {
-        let runs: Vec<Performance> = (0..executions)
-            .map(|e| execute(hri, &mut stream_rng(cfg.seed, domain, e as u64)))
-            .collect();
-        let mut rng = stream_rng(cfg.seed, CUTS, index);
-        let bases: Vec<Base> = (0..cuts)
-            .map(|_| cut(hri, &runs, &mut rng, cfg.steps))
+        let (runs, drawn) = draws(cfg.seed, hri, (domain, executions), cuts, index);
+        let bases: Vec<Base> = drawn
+            .iter()
+            .map(|&c| cut(hri, &runs[c.run], c, cfg.steps))
             .collect();
         augmented(
             &bases,
@@ -116,11 +114,7 @@ pub fn generate_hri(cfg: &DataConfig, hri: &HriConfig) -> Dataset {
             &mut stream_rng(cfg.seed, AUGMENT, index),
         )
     };
-    // `test_executions: 0`: the same executions as training (same stream domain).
-    let (test_domain, test_executions) = match hri.test_executions {
-        0 => (TRAIN_EXECUTION, hri.executions),
-        n => (TEST_EXECUTION, n),
-    };
+    let (test_domain, test_executions) = test_source(hri);
     let g = hri.goals.len();
     Dataset {
         name: cfg.name.clone(),
@@ -147,6 +141,44 @@ pub fn generate_hri(cfg: &DataConfig, hri: &HriConfig) -> Dataset {
     }
 }
 
+/// The executions the test set is cut from: stream domain and count.
+/// `test_executions: 0`: the same executions as training (same stream domain).
+fn test_source(hri: &HriConfig) -> (u64, usize) {
+    match hri.test_executions {
+        0 => (TRAIN_EXECUTION, hri.executions),
+        n => (TEST_EXECUTION, n),
+    }
+}
+
+/// The executions of one split and its `cuts` random cuts, in the order the
+/// data set uses them (trajectory i is cut i mod `cuts`, then augmented).
+fn draws(
+    seed: u64,
+    hri: &HriConfig,
+    (domain, executions): (u64, usize),
+    cuts: usize,
+    index: u64,
+) -> (Vec<Performance>, Vec<Cut>) {
+    let runs: Vec<Performance> = (0..executions)
+        .map(|e| execute(hri, &mut stream_rng(seed, domain, e as u64)))
+        .collect();
+    let mut rng = stream_rng(seed, CUTS, index);
+    let drawn = (0..cuts).map(|_| draw_cut(hri, &runs, &mut rng)).collect();
+    (runs, drawn)
+}
+
+/// Where each test trajectory of `generate_hri` comes from, for diagnostics
+/// (`examples/missed_boundaries`, issue 19): the test executions and, per
+/// test trajectory, its cut. Cut `c`'s true boundary j is the rest after
+/// move `c.first + j` of execution `c.run`.
+pub fn test_origins(cfg: &DataConfig, hri: &HriConfig) -> (Vec<Performance>, Vec<Cut>) {
+    let (runs, drawn) = draws(cfg.seed, hri, test_source(hri), hri.test_cuts, 1);
+    let origins = (0..hri.test_trajectories)
+        .map(|i| drawn[i % drawn.len()])
+        .collect();
+    (runs, origins)
+}
+
 /// One long execution of the task by the simulated person.
 pub fn execute(hri: &HriConfig, rng: &mut Pcg64) -> Performance {
     perform(rng, &hri.human, &hri.goals, &hri.visits(), None, |_| 1.0)
@@ -154,10 +186,10 @@ pub fn execute(hri: &HriConfig, rng: &mut Pcg64) -> Performance {
 
 /// A cut: which execution, its first goal visit and its number of goals.
 #[derive(Clone, Copy, Debug)]
-struct Cut {
-    run: usize,
-    first: usize,
-    goals: usize,
+pub struct Cut {
+    pub run: usize,
+    pub first: usize,
+    pub goals: usize,
 }
 
 /// A random cut: an execution, a number of goals m in `goals_per_cut` (uniform) and
@@ -185,10 +217,8 @@ fn window_and_truth(hri: &HriConfig, run: &Performance, c: Cut) -> ([f64; 2], Ti
     ([run.visit_times[c.first], run.visit_times[last]], truth)
 }
 
-/// A random cut resampled to T steps.
-fn cut(hri: &HriConfig, runs: &[Performance], rng: &mut Pcg64, steps: usize) -> Base {
-    let c = draw_cut(hri, runs, rng);
-    let run = &runs[c.run];
+/// Cut `c` of `run` resampled to T steps.
+fn cut(hri: &HriConfig, run: &Performance, c: Cut, steps: usize) -> Base {
     let (window, truth) = window_and_truth(hri, run, c);
     let mut values = Vec::with_capacity(steps * run.dim);
     resample(&run.times, &run.values, run.dim, window, steps, &mut values);

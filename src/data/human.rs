@@ -128,6 +128,12 @@ struct Movement {
 }
 
 impl Movement {
+    /// A hesitating move has three submovements (two parts and the
+    /// correction), any other two (`movement`).
+    fn hesitates(&self) -> bool {
+        self.subs.len() == 3
+    }
+
     fn start(&self) -> f64 {
         self.subs[0].start
     }
@@ -168,6 +174,8 @@ pub struct Performance {
     /// The rest at each visit, `[start, end]` (s): no submovement is under way
     /// in it, so the hand holds still up to the tracker's noise.
     pub rests: Vec<[f64; 2]>,
+    /// Per movement (visit k to k + 1): whether it hesitated before its goal.
+    pub hesitated: Vec<bool>,
 }
 
 /// Simulates one person moving through the goal sequence `visits` (indices into
@@ -221,6 +229,7 @@ pub fn perform(
         goals: visits.to_vec(),
         visit_times,
         rests,
+        hesitated: moves.iter().map(Movement::hesitates).collect(),
     }
 }
 
