@@ -652,6 +652,30 @@ mod tests {
     }
 
     #[test]
+    fn a_gzip_csv_is_compared_per_column_like_a_plain_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a.csv.gz"), dir.path().join("b.csv.gz"));
+        fs::write(
+            &a,
+            super::super::gzip::compress(b"step,value\n0,1.0\n1,2.0\n"),
+        )
+        .unwrap();
+        fs::write(
+            &b,
+            super::super::gzip::compress(b"step,value\n0,1.0\n1,2.5\n"),
+        )
+        .unwrap();
+        let tol = Tolerances {
+            default: 0.1,
+            metrics: BTreeMap::new(),
+        };
+        let d = metric_diffs("segments.csv.gz", &a, &b, &tol).unwrap();
+        assert_eq!(d.len(), 1, "{d:?}");
+        assert_eq!(d[0].metric, "segments.csv.gz:value");
+        assert!((d[0].max_rel - 0.2).abs() < 1e-12, "{d:?}");
+    }
+
+    #[test]
     fn tolerances_fall_back_from_metric_to_file_to_default() {
         let t: Tolerances = serde_saphyr::from_str("default: 0.1\nmetrics:\n  curve.csv:test_ll: 0.2\n  segments.csv:*: 0.3\n  params.safetensors: .inf\n").unwrap();
         assert_eq!(
