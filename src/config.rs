@@ -276,6 +276,19 @@ pub struct TrainConfig {
     /// serialised config at the default. docs/model.md, "Reviving unused skills".
     #[serde(skip_serializing_if = "is_default_revive_below")]
     pub revive_below: f64,
+    /// With `revive_unused` or `revive_every`: also revive the *used* slot
+    /// that costs least, if redrawing each of its segments with the best other
+    /// skill would add less than this share to the squared error of all
+    /// segments (0, the default, is off; one such slot per check). A piece of
+    /// a move that draws a few segments holds a slot a criterion of use cannot
+    /// free. Left out of the serialised config while 0. docs/model.md,
+    /// "Reviving unused skills".
+    #[serde(skip_serializing_if = "is_zero_share")]
+    pub revive_redundant: f64,
+}
+
+fn is_zero_share(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The terms inside the IWAE bound (`train.iwae`).
@@ -385,6 +398,20 @@ fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
             "train.revive_below",
             t.revive_below,
             "is a share of the segments: give a number in (0, 1), e.g. 0.01 (the default)",
+        ));
+    }
+    if !(0.0..1.0).contains(&t.revive_redundant) {
+        return Err(bad(
+            "train.revive_redundant",
+            t.revive_redundant,
+            "is a share of the squared error: give a number in [0, 1), e.g. 0.02, or 0 (off)",
+        ));
+    }
+    if t.revive_redundant > 0.0 && !t.revive_unused && t.revive_every == 0 {
+        return Err(bad(
+            "train.revive_redundant",
+            t.revive_redundant,
+            "acts only at revival checks: set train.revive_every (or revive_unused with phases), or 0 (off)",
         ));
     }
     if t.revive_every > t.iterations {
@@ -503,6 +530,7 @@ impl Default for TrainConfig {
             revive_unused: false,
             revive_every: 0,
             revive_below: REVIVE_BELOW,
+            revive_redundant: 0.0,
         }
     }
 }
@@ -677,6 +705,7 @@ impl RunConfig {
         v["train"]["revive_unused"] = serde_json::json!(self.train.revive_unused);
         v["train"]["revive_every"] = serde_json::json!(self.train.revive_every);
         v["train"]["revive_below"] = serde_json::json!(self.train.revive_below);
+        v["train"]["revive_redundant"] = serde_json::json!(self.train.revive_redundant);
         v["model"]["skill_sample"] =
             serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
         v["model"]["preprocess"] =
@@ -1070,6 +1099,26 @@ mod tests {
             field(|t| t.revive_every = 30_001).as_deref(),
             Some("train.revive_every")
         );
+        assert_eq!(
+            field(|t| {
+                t.revive_every = 500;
+                t.revive_redundant = 0.02;
+            }),
+            None
+        );
+        for bad_share in [-0.1, 1.0, f64::NAN] {
+            let mut c = RunConfig::preset("synthetic-1d").unwrap();
+            (c.train.revive_every, c.train.revive_redundant) = (500, bad_share);
+            assert_eq!(
+                c.validate().err().map(|e| e.field).as_deref(),
+                Some("train.revive_redundant")
+            );
+        }
+        assert_eq!(
+            field(|t| t.revive_redundant = 0.02).as_deref(),
+            Some("train.revive_redundant"),
+            "without a revival check it never acts"
+        );
         assert_eq!(field(|t| t.validation = 1000), None);
         assert_eq!(
             field(|t| {
@@ -1100,6 +1149,7 @@ mod tests {
         assert!(plain["train"].get("revive_unused").is_none());
         assert!(plain["train"].get("revive_every").is_none());
         assert!(plain["train"].get("revive_below").is_none());
+        assert!(plain["train"].get("revive_redundant").is_none());
         assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
         assert_eq!(full["method"], "skid");
@@ -1114,6 +1164,7 @@ mod tests {
         assert_eq!(full["train"]["revive_unused"], false);
         assert_eq!(full["train"]["revive_every"], 0);
         assert_eq!(full["train"]["revive_below"], 0.01);
+        assert_eq!(full["train"]["revive_redundant"], 0.0);
         let back: RunConfig = serde_json::from_value(full).unwrap();
         assert_eq!(back, c);
         let mut on = c.clone();
@@ -1163,6 +1214,11 @@ mod tests {
         assert_eq!(
             serde_json::to_value(&on).unwrap()["train"]["revive_below"],
             0.05
+        );
+        on.train.revive_redundant = 0.02;
+        assert_eq!(
+            serde_json::to_value(&on).unwrap()["train"]["revive_redundant"],
+            0.02
         );
     }
 }

@@ -554,6 +554,51 @@ fn revive_every_checks_at_its_iterations_and_the_run_repeats_exactly() {
     assert_same_outputs(&a, &b);
 }
 
+/// `train.revive_redundant`: at each check the used slot cheapest to remove
+/// is revived too when its cost is under the share (here any share below
+/// 0.99, so it acts at every check), the costs are recorded per slot, and
+/// the run still repeats exactly.
+#[test]
+fn revive_redundant_frees_the_cheapest_used_slot_and_the_run_repeats_exactly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tiny_config(tmp.path(), |c| {
+        c["train"]["revive_every"] = 8.into();
+        c["train"]["revive_redundant"] = 0.99.into();
+    });
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let log = train_ok(&cfg, &a);
+    train_ok(&cfg, &b);
+    assert!(log.contains("removal cost ["), "{log}");
+    let text = std::fs::read_to_string(a.join("summary.json")).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let records = summary["revived"].as_array().expect("revived");
+    assert_eq!(records.len(), 2, "{records:?}");
+    let mut acted = 0;
+    for r in records {
+        let uses: Vec<u64> = serde_json::from_value(r["uses"].clone()).unwrap();
+        let cost: Vec<f64> = serde_json::from_value(r["removal_cost"].clone()).unwrap();
+        assert_eq!(cost.len(), uses.len(), "{r}");
+        let total: u64 = uses.iter().sum();
+        let used = |k: usize| uses[k] as f64 >= 0.01 * total as f64;
+        let cheapest = (0..uses.len())
+            .filter(|&k| used(k))
+            .min_by(|&x, &y| cost[x].total_cmp(&cost[y]))
+            .unwrap();
+        let revived: Vec<usize> = r["copies"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p[0].as_u64().unwrap() as usize)
+            .collect();
+        if cost[cheapest] < 0.99 {
+            assert!(revived.contains(&cheapest), "{r}");
+            acted += 1;
+        }
+    }
+    assert!(acted > 0, "no used slot was cheap enough in {records:?}");
+    assert_same_outputs(&a, &b);
+}
+
 /// curve.csv of a tiny run of `iterations` steps, evaluated after each, with
 /// `train.<key>: value`, trained in `root/<value>`.
 fn tiny_step_curve(root: &Path, iterations: u64, key: &str, value: &str) -> String {

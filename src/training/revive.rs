@@ -9,6 +9,8 @@
 //! split what the one covered, as the Gumbel noise sends segments to either.
 //! `revive_every` makes the same check every N iterations, for slots that fall
 //! out of use after a phase has started (or, without phases, never had one).
+//! `revive_redundant` also frees a *used* slot whose segments the other
+//! skills would draw almost as well: the slot that is cheapest to remove.
 
 use serde::{Deserialize, Serialize};
 
@@ -29,6 +31,10 @@ pub struct Revival {
     pub copies: Vec<(usize, usize)>,
     /// Segments of the scoring trajectories per slot, before the copies.
     pub uses: Vec<usize>,
+    /// With `train.revive_redundant`: per slot, the share of all segments'
+    /// squared error its removal would add ([`removal_cost`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub removal_cost: Vec<f64>,
 }
 
 /// Whether `train.revive_every` (0: off) checks before the step after
@@ -53,7 +59,14 @@ pub fn revive_unused(
     let rows = setup.train.spread(RESTART_SCORE_ROWS);
     let segs = evaluation::segment_all(&setup.model, &w, &rows, setup.priors());
     let (uses, error) = slot_use(&segs, &rows.x, rows.dim, setup.cfg.model.skills);
-    let copies = plan(&uses, &error, setup.cfg.train.revive_below);
+    let t = &setup.cfg.train;
+    let removal = if t.revive_redundant > 0.0 {
+        removal_cost(&segs, &rows.x, rows.dim, &setup.model.library(&w))
+    } else {
+        Vec::new()
+    };
+    let extra = cheapest(&uses, t.revive_below, &removal, t.revive_redundant);
+    let copies = plan(&uses, &error, t.revive_below, extra);
     for &(to, from) in &copies {
         let entries = setup.model.slot_copies(from, to);
         copy_in_store(&mut state.params, &entries);
@@ -72,8 +85,14 @@ pub fn revive_unused(
         None => format!("start of phase {}", phase + 1),
         Some(i) => format!("iteration {i}"),
     };
+    let costs = if removal.is_empty() {
+        String::new()
+    } else {
+        let c: Vec<String> = removal.iter().map(|c| format!("{c:.3}")).collect();
+        format!("; removal cost [{}]", c.join(", "))
+    };
     eprintln!(
-        "{when}: segments per skill (1..{}) {uses:?}; revived {}",
+        "{when}: segments per skill (1..{}) {uses:?}{costs}; revived {}",
         uses.len(),
         if said.is_empty() {
             "none".into()
@@ -86,12 +105,18 @@ pub fn revive_unused(
         iteration,
         copies,
         uses,
+        removal_cost: removal,
     }
 }
 
 /// Per slot: how many segments use it, and the squared error of the canvas
 /// summed over their steps (`x`: the trajectories in the canvas's units).
-fn slot_use(segs: &[Segmentation], x: &[f32], dim: usize, skills: usize) -> (Vec<usize>, Vec<f64>) {
+pub fn slot_use(
+    segs: &[Segmentation],
+    x: &[f32],
+    dim: usize,
+    skills: usize,
+) -> (Vec<usize>, Vec<f64>) {
     let mut uses = vec![0; skills];
     let mut error = vec![0.0; skills];
     for (r, seg) in segs.iter().enumerate() {
@@ -111,13 +136,86 @@ fn slot_use(segs: &[Segmentation], x: &[f32], dim: usize, skills: usize) -> (Vec
     (uses, error)
 }
 
+/// Per slot, the squared error its segments would gain if each were drawn by
+/// the best *other* skill of `library` (L × dim each, stretched linearly over
+/// the segment's steps, as `examples/oracle_cuts`), as a share of the error
+/// of all segments drawn by their own skill that way. 0 for an unused slot.
+pub fn removal_cost(
+    segs: &[Segmentation],
+    x: &[f32],
+    dim: usize,
+    library: &[Vec<f32>],
+) -> Vec<f64> {
+    let mut gain = vec![0.0; library.len()];
+    let mut total = 0.0;
+    for (r, seg) in segs.iter().enumerate() {
+        let row = seg.canvas.len();
+        let steps = row / dim;
+        let tau = &x[r * row..(r + 1) * row];
+        let last = (steps - 1) as f32;
+        for &(a, b, k) in &seg.segments {
+            let (s, e) = ((a * last).round() as usize, (b * last).round() as usize);
+            let fit = |skill: &[f32]| stretched_error(tau, dim, s, e.min(steps - 1), skill);
+            let own = fit(&library[k]);
+            let other = (0..library.len())
+                .filter(|&j| j != k)
+                .map(|j| fit(&library[j]))
+                .fold(f64::INFINITY, f64::min);
+            total += own;
+            gain[k] += (other - own).max(0.0);
+        }
+    }
+    gain.iter()
+        .map(|g| g / total.max(f64::MIN_POSITIVE))
+        .collect()
+}
+
+/// Squared error of `skill` (L × dim) stretched linearly over steps s..=e of `tau`.
+fn stretched_error(tau: &[f32], dim: usize, s: usize, e: usize, skill: &[f32]) -> f64 {
+    let l = skill.len() / dim;
+    let span = (e.max(s + 1) - s) as f64;
+    (s..=e)
+        .map(|t| {
+            let u = ((t - s) as f64 / span * (l - 1) as f64).min((l - 1) as f64);
+            let j = (u as usize).min(l - 2);
+            let w = u - j as f64;
+            (0..dim)
+                .map(|d| {
+                    let v =
+                        skill[j * dim + d] as f64 * (1.0 - w) + skill[(j + 1) * dim + d] as f64 * w;
+                    (tau[t * dim + d] as f64 - v).powi(2)
+                })
+                .sum::<f64>()
+        })
+        .sum()
+}
+
+/// The used slot (at least `below` of the segments) with the smallest
+/// removal cost, if that is under `share`; none while `removal` is empty.
+fn cheapest(uses: &[usize], below: f64, removal: &[f64], share: f64) -> Option<usize> {
+    let total: usize = uses.iter().sum();
+    (0..removal.len())
+        .filter(|&k| !is_unused(uses[k], total, below))
+        .min_by(|&a, &b| removal[a].total_cmp(&removal[b]).then(a.cmp(&b)))
+        .filter(|&k| removal[k] < share)
+}
+
+fn is_unused(uses: usize, total: usize, below: f64) -> bool {
+    (uses as f64) < below * total as f64
+}
+
 /// (unused slot, source) pairs: the used slots are sources in the order of
 /// their error, largest first, cycling if more slots are unused than used.
-/// A slot given fewer than `below` of all segments is unused.
-fn plan(uses: &[usize], error: &[f64], below: f64) -> Vec<(usize, usize)> {
+/// A slot given fewer than `below` of all segments is unused; `extra`, a
+/// used slot, is revived too (after the unused ones) and is no source.
+fn plan(uses: &[usize], error: &[f64], below: f64, extra: Option<usize>) -> Vec<(usize, usize)> {
     let total: usize = uses.iter().sum();
-    let unused = |k: &usize| (uses[*k] as f64) < below * total as f64;
-    let (idle, mut used): (Vec<usize>, Vec<usize>) = (0..uses.len()).partition(unused);
+    let unused = |k: &usize| is_unused(uses[*k], total, below);
+    let (mut idle, mut used): (Vec<usize>, Vec<usize>) = (0..uses.len()).partition(unused);
+    if let Some(k) = extra {
+        used.retain(|&j| j != k);
+        idle.push(k);
+    }
     used.sort_by(|&a, &b| error[b].total_cmp(&error[a]).then(a.cmp(&b)));
     idle.into_iter().zip(used.into_iter().cycle()).collect()
 }
@@ -131,15 +229,55 @@ mod tests {
         // Slot 2 is unused, slot 4 is below 1 % (1 of 401), slot 5 has none.
         let uses = [100, 150, 0, 150, 1, 0];
         let error = [5.0, 30.0, 0.0, 12.0, 99.0, 0.0];
-        assert_eq!(plan(&uses, &error, 0.01), vec![(2, 1), (4, 3), (5, 0)]);
+        assert_eq!(
+            plan(&uses, &error, 0.01, None),
+            vec![(2, 1), (4, 3), (5, 0)]
+        );
         // At 30 %, slot 0 (100 of 401 = 25 %) is unused too, and takes the next source in turn.
         assert_eq!(
-            plan(&uses, &error, 0.3),
+            plan(&uses, &error, 0.3, None),
             vec![(0, 1), (2, 3), (4, 1), (5, 3)]
         );
+        // A redundant used slot is revived after the unused ones and is no source.
+        assert_eq!(
+            plan(&uses, &error, 0.01, Some(1)),
+            vec![(2, 3), (4, 0), (5, 3), (1, 0)]
+        );
         // Everything used: nothing to revive; nothing used: nothing to copy from.
-        assert!(plan(&[10, 10, 10], &[1.0, 2.0, 3.0], 0.01).is_empty());
-        assert!(plan(&[0, 0], &[0.0, 0.0], 0.01).is_empty());
+        assert!(plan(&[10, 10, 10], &[1.0, 2.0, 3.0], 0.01, None).is_empty());
+        assert!(plan(&[0, 0], &[0.0, 0.0], 0.01, None).is_empty());
+    }
+
+    #[test]
+    fn the_cheapest_used_slot_is_redundant_only_under_the_share() {
+        let uses = [100, 0, 80, 50];
+        let removal = [0.30, 0.0, 0.05, 0.01];
+        assert_eq!(cheapest(&uses, 0.01, &removal, 0.02), Some(3));
+        assert_eq!(
+            cheapest(&uses, 0.01, &removal, 0.01),
+            None,
+            "0.01 is not under 0.01"
+        );
+        // Slot 3 (50 of 230) is unused at a 30 % line, so the cheapest used one is slot 2.
+        assert_eq!(cheapest(&uses, 0.3, &removal, 0.1), Some(2));
+        assert_eq!(cheapest(&uses, 0.01, &[], 0.5), None, "off");
+    }
+
+    #[test]
+    fn removal_cost_is_what_the_best_other_skill_adds() {
+        // T = 5, D = 1, L = 2: skills 0 (0 -> 1), 1 (0 -> 1.1, near 0) and 2 (1 -> 0).
+        let library = vec![vec![0.0, 1.0], vec![0.0, 1.1], vec![1.0, 0.0]];
+        let seg = Segmentation {
+            segments: vec![(0.0, 0.5, 0), (0.5, 1.0, 2)],
+            canvas: vec![0.0; 5],
+        };
+        // Steps 0..=2 rise 0, 0.5, 1 (skill 0 exact); steps 2..=4 fall 1, 0.5, 0 (skill 2 exact).
+        let x = [0.0, 0.5, 1.0, 0.5, 0.0];
+        let c = removal_cost(&[seg], &x, 1, &library);
+        // Own error 0, so the share's denominator is the floor: compare the order only.
+        assert!(c[1] == 0.0 && c[0] > 0.0 && c[2] > c[0], "{c:?}");
+        // Skill 0 redrawn by skill 1: 0.05² + 0.1² at steps 1 and 2, against skill 2's 1 + 0 + 1.
+        assert!((c[0] / c[2] / (0.0125 / 2.0) - 1.0).abs() < 1e-6, "{c:?}");
     }
 
     #[test]
