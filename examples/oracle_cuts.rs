@@ -19,6 +19,7 @@ use std::path::Path;
 
 use skid::apply::load::TrainedRun;
 use skid::data::resample::resample;
+use skid::training::revive::stretched_error;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -53,7 +54,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect();
         let a: f64 = model_cuts
             .iter()
-            .map(|&(s, e, k)| sse(tau, dim, s, e, e as f32 >= last, &library[k]))
+            .map(|&(s, e, k)| stretched_error(tau, dim, (s, e), e as f32 >= last, &library[k]))
             .sum();
         let b = best_fit(
             tau,
@@ -75,7 +76,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let d: f64 = edges
             .windows(2)
             .zip(&gt.skills)
-            .map(|(w, &k)| sse(tau, dim, w[0], w[1], w[1] + 1 >= steps, &truth_library[k]))
+            .map(|(w, &k)| {
+                stretched_error(tau, dim, (w[0], w[1]), w[1] + 1 >= steps, &truth_library[k])
+            })
             .sum();
         let canvas = run.stdz.invert(&seg.canvas);
         let own: f64 = canvas
@@ -163,30 +166,8 @@ fn best_fit(
     cuts.map(|(s, e)| {
         library
             .iter()
-            .map(|skill| sse(tau, dim, s, e, e as f32 >= last, skill))
+            .map(|skill| stretched_error(tau, dim, (s, e), e as f32 >= last, skill))
             .fold(f64::INFINITY, f64::min)
     })
     .sum()
-}
-
-/// Squared error of `skill` (L × dim) stretched over steps s..e of `tau`
-/// (e included only for the last segment, so shared boundary steps count once).
-fn sse(tau: &[f32], dim: usize, s: usize, e: usize, closed: bool, skill: &[f32]) -> f64 {
-    let l = skill.len() / dim;
-    let end = if closed { e + 1 } else { e };
-    let span = (e.max(s + 1) - s) as f64;
-    (s..end)
-        .map(|t| {
-            let u = ((t - s) as f64 / span * (l - 1) as f64).min((l - 1) as f64);
-            let j = (u as usize).min(l - 2);
-            let w = u - j as f64;
-            (0..dim)
-                .map(|d| {
-                    let v =
-                        skill[j * dim + d] as f64 * (1.0 - w) + skill[(j + 1) * dim + d] as f64 * w;
-                    (tau[t * dim + d] as f64 - v).powi(2)
-                })
-                .sum::<f64>()
-        })
-        .sum()
 }

@@ -119,21 +119,34 @@ pub fn slot_use(
 ) -> (Vec<usize>, Vec<f64>) {
     let mut uses = vec![0; skills];
     let mut error = vec![0.0; skills];
-    for (r, seg) in segs.iter().enumerate() {
+    for (seg, tau, steps, k, (s, e)) in spans(segs, x, dim) {
+        let span = s * dim..((e + 1).min(steps)) * dim;
+        uses[k] += 1;
+        error[k] += span
+            .map(|i| (seg.canvas[i] as f64 - tau[i] as f64).powi(2))
+            .sum::<f64>();
+    }
+    (uses, error)
+}
+
+/// Every segment of `segs` with its trajectory (`x`, row by row): the
+/// segmentation, the trajectory, its steps, the slot and the window's first
+/// and last step (bounds rounded to steps).
+fn spans<'a>(
+    segs: &'a [Segmentation],
+    x: &'a [f32],
+    dim: usize,
+) -> impl Iterator<Item = (&'a Segmentation, &'a [f32], usize, usize, (usize, usize))> + 'a {
+    segs.iter().enumerate().flat_map(move |(r, seg)| {
         let row = seg.canvas.len();
         let steps = row / dim;
         let tau = &x[r * row..(r + 1) * row];
         let last = (steps - 1) as f32;
-        for &(a, b, k) in &seg.segments {
-            let (s, e) = ((a * last).round() as usize, (b * last).round() as usize);
-            let span = s * dim..((e + 1).min(steps)) * dim;
-            uses[k] += 1;
-            error[k] += span
-                .map(|i| (seg.canvas[i] as f64 - tau[i] as f64).powi(2))
-                .sum::<f64>();
-        }
-    }
-    (uses, error)
+        seg.segments.iter().map(move |&(a, b, k)| {
+            let window = ((a * last).round() as usize, (b * last).round() as usize);
+            (seg, tau, steps, k, window)
+        })
+    })
 }
 
 /// Per slot, the squared error its segments would gain if each were drawn by
@@ -148,33 +161,35 @@ pub fn removal_cost(
 ) -> Vec<f64> {
     let mut gain = vec![0.0; library.len()];
     let mut total = 0.0;
-    for (r, seg) in segs.iter().enumerate() {
-        let row = seg.canvas.len();
-        let steps = row / dim;
-        let tau = &x[r * row..(r + 1) * row];
-        let last = (steps - 1) as f32;
-        for &(a, b, k) in &seg.segments {
-            let (s, e) = ((a * last).round() as usize, (b * last).round() as usize);
-            let fit = |skill: &[f32]| stretched_error(tau, dim, s, e.min(steps - 1), skill);
-            let own = fit(&library[k]);
-            let other = (0..library.len())
-                .filter(|&j| j != k)
-                .map(|j| fit(&library[j]))
-                .fold(f64::INFINITY, f64::min);
-            total += own;
-            gain[k] += (other - own).max(0.0);
-        }
+    for (_, tau, steps, k, (s, e)) in spans(segs, x, dim) {
+        let fit = |skill: &[f32]| stretched_error(tau, dim, (s, e.min(steps - 1)), true, skill);
+        let own = fit(&library[k]);
+        let other = (0..library.len())
+            .filter(|&j| j != k)
+            .map(|j| fit(&library[j]))
+            .fold(f64::INFINITY, f64::min);
+        total += own;
+        gain[k] += (other - own).max(0.0);
     }
     gain.iter()
         .map(|g| g / total.max(f64::MIN_POSITIVE))
         .collect()
 }
 
-/// Squared error of `skill` (L × dim) stretched linearly over steps s..=e of `tau`.
-fn stretched_error(tau: &[f32], dim: usize, s: usize, e: usize, skill: &[f32]) -> f64 {
+/// Squared error of `skill` (L × dim) stretched linearly over steps s..e of
+/// `tau`, e included if `closed` (else a boundary step shared with the next
+/// segment counts once, there).
+pub fn stretched_error(
+    tau: &[f32],
+    dim: usize,
+    (s, e): (usize, usize),
+    closed: bool,
+    skill: &[f32],
+) -> f64 {
     let l = skill.len() / dim;
+    let end = if closed { e + 1 } else { e };
     let span = (e.max(s + 1) - s) as f64;
-    (s..=e)
+    (s..end)
         .map(|t| {
             let u = ((t - s) as f64 / span * (l - 1) as f64).min((l - 1) as f64);
             let j = (u as usize).min(l - 2);
