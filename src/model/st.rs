@@ -859,11 +859,7 @@ mod tests {
     #[test]
     fn dfdx_insert_op_matches_the_kernel_gradients() {
         let dev = Cpu::default();
-        let dims = Dims {
-            steps: 23,
-            sub: 7,
-            dim: 2,
-        };
+        let dims = DIMS;
         let xs: Vec<f32> = random(2 * 14, 5).iter().map(|&v| v as f32).collect();
         let x = dev.tensor_from_vec(xs.clone(), (2, 14));
         let a = dev.tensor_from_vec(vec![0.1313f32, 0.3131], (2, 1));
@@ -902,11 +898,7 @@ mod tests {
     fn canvas_backward_equals_the_per_row_temporaries_bit_for_bit() {
         type Tp = OwnedTape<f32, Cpu>;
         let dev = Cpu::default();
-        let dims = Dims {
-            steps: 23,
-            sub: 7,
-            dim: 2,
-        };
+        let dims = DIMS;
         let (m, row_in, row_out) = (3, 14, 46);
         let f = |v: Vec<f64>| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
         let xs = [f(random(m * row_in, 11)), f(random(m * row_in, 12))];
@@ -997,11 +989,7 @@ mod tests {
     fn fused_canvas_matches_insert_plus_gaussian() {
         type Tp = OwnedTape<f32, Cpu>;
         let dev = Cpu::default();
-        let dims = Dims {
-            steps: 23,
-            sub: 7,
-            dim: 2,
-        };
+        let dims = DIMS;
         let f = |v: Vec<f64>| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
         let x1 = dev.tensor_from_vec(f(random(28, 7)), (2, 14));
         let x2 = dev.tensor_from_vec(f(random(28, 8)), (2, 14));
