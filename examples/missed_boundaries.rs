@@ -11,7 +11,11 @@
 //! (4) on the HRI stand-in, rests found and missed by whether the move into
 //! the rest hesitated (`data::human::Performance::hesitated`, through
 //! `data::hri::test_origins`), with the nearest predicted boundary of each
-//! rest missed.
+//! rest missed, (5) for the trajectories counted right, how far each
+//! predicted boundary lies from its true one (steps, by true count and skill
+//! pair), the picture where cuts are counted right and placed wrong, and (6)
+//! for the trajectories cut into more segments than they have, how many of
+//! them repeat one skill in consecutive segments (a move drawn in pieces).
 //! Run: `cargo run --release --example missed_boundaries -- results/<spec>/<job>`
 //! (optionally `params-selected.safetensors` as the second argument).
 
@@ -51,6 +55,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     // move into the rest hesitated -> (found, all, offsets of the rests missed)
     let mut by_hesitation: BTreeMap<bool, (usize, usize, Vec<f64>)> = BTreeMap::new();
+    // (skill before, skill after) -> predicted − true boundary, counted-right trajectories
+    let mut placed: BTreeMap<(usize, usize), Vec<f64>> = BTreeMap::new();
+    // true count -> (overcut trajectories, of them with a skill repeated in a row)
+    let mut repeats: BTreeMap<usize, (usize, usize)> = BTreeMap::new();
     for (n, (seg, traj)) in segs.iter().zip(&run.data.test).enumerate() {
         let gt = traj
             .truth
@@ -97,6 +105,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         e.0 += (last >= t_eps) as usize;
         e.1 += 1;
         let pred = boundaries(seg, run.data.steps);
+        if seg.segments.len() > gt.skills.len() {
+            let e = repeats.entry(gt.skills.len()).or_default();
+            e.0 += 1;
+            e.1 += seg.segments.windows(2).any(|w| w[0].2 == w[1].2) as usize;
+        }
+        if pred.len() == gt.boundaries.len() {
+            for (i, (&p, &b)) in pred.iter().zip(&gt.boundaries).enumerate() {
+                let key = (gt.skills[i], gt.skills[i + 1]);
+                placed.entry(key).or_default().push(p - b as f64);
+            }
+        }
         let rests = gt.rests.clone().unwrap_or_default();
         for (i, r) in rests.iter().enumerate() {
             let tol = BOUNDARY_TOLERANCE;
@@ -168,7 +187,31 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             off.len() - before
         );
     }
+    print_placed(&mut placed);
+    println!("overcut, by true count: trajectories, of them with one skill in consecutive segments");
+    for (t, (all, rep)) in &repeats {
+        println!("  {t}: {all}, {rep} ({:.2})", *rep as f64 / *all as f64);
+    }
     Ok(())
+}
+
+/// Section (5): per true skill pair, predicted − true boundary in steps over
+/// the trajectories counted right: median, share within ±5 steps.
+fn print_placed(placed: &mut BTreeMap<(usize, usize), Vec<f64>>) {
+    println!("counted right: predicted − true boundary (steps) by true skills a -> b: n, median, share within ±5, 10th / 90th percentile");
+    for ((a, b), off) in placed.iter_mut() {
+        off.sort_by(f64::total_cmp);
+        let near = off.iter().filter(|o| o.abs() <= BOUNDARY_TOLERANCE).count();
+        let q = |f: f64| off[((off.len() - 1) as f64 * f).round() as usize];
+        println!(
+            "  {a} -> {b}: {}, median {:+.1}, within ±5 {:.2}, {:+.0} / {:+.0}",
+            off.len(),
+            q(0.5),
+            near as f64 / off.len() as f64,
+            q(0.1),
+            q(0.9)
+        );
+    }
 }
 
 /// Signed distance of step `p` from the rest [lo, hi]: negative before it,
