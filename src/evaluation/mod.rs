@@ -15,6 +15,7 @@
 pub mod hungarian;
 pub mod metrics;
 
+use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
@@ -143,27 +144,82 @@ pub fn log_likelihood(
 /// Segments every test trajectory in chunks of [`CHUNK`].
 pub fn segment_all(model: &Skid, w: &[C2], inputs: &Inputs, priors: Priors) -> Vec<Segmentation> {
     let mut out = Vec::with_capacity(inputs.n);
-    let row = inputs.steps * inputs.dim;
     for start in (0..inputs.n).step_by(CHUNK) {
         let idx: Vec<usize> = (start..(start + CHUNK).min(inputs.n)).collect();
         let (x, p) = inputs.gather(&idx);
         let pass = model.forward::<Pcg64>(w, &x, &p, idx.len(), Sampling::Eval, priors);
-        let canvas = &pass.canvas;
-        for r in 0..idx.len() {
-            let segments = pass
+        out.extend(pass_segmentations(
+            &pass,
+            idx.len(),
+            inputs.steps * inputs.dim,
+        ));
+    }
+    out
+}
+
+/// Posterior search at test time (issue 19; not in the paper, docs/model.md,
+/// "Posterior search"): each trajectory is segmented by the test model
+/// (`z_d` at its mean) and by `samples` more passes that draw `z_d` from
+/// q(z_d) (`Sampling::Search`), and keeps the segmentation whose canvas is
+/// closest to it (least squared error, the highest log p(tau | z)). The draws
+/// of chunk c come from `Pcg64::seed_from_u64(seed + c)`, so the result does not
+/// depend on threads. `samples = 0` is [`segment_all`].
+pub fn segment_all_search(
+    model: &Skid,
+    w: &[C2],
+    inputs: &Inputs,
+    priors: Priors,
+    samples: usize,
+    seed: u64,
+) -> Vec<Segmentation> {
+    let row = inputs.steps * inputs.dim;
+    let mut out = Vec::with_capacity(inputs.n);
+    for (c, start) in (0..inputs.n).step_by(CHUNK).enumerate() {
+        let idx: Vec<usize> = (start..(start + CHUNK).min(inputs.n)).collect();
+        let (x, p) = inputs.gather(&idx);
+        let pass = model.forward::<Pcg64>(w, &x, &p, idx.len(), Sampling::Eval, priors);
+        let mut best = pass_segmentations(&pass, idx.len(), row);
+        let mut rng = Pcg64::seed_from_u64(seed.wrapping_add(c as u64));
+        for _ in 0..samples {
+            let sampling = Sampling::Search { rng: &mut rng };
+            let pass = model.forward(w, &x, &p, idx.len(), sampling, priors);
+            for (r, cand) in pass_segmentations(&pass, idx.len(), row)
+                .into_iter()
+                .enumerate()
+            {
+                let xr = &x[r * row..(r + 1) * row];
+                if squared_error(xr, &cand.canvas) < squared_error(xr, &best[r].canvas) {
+                    best[r] = cand;
+                }
+            }
+        }
+        out.extend(best);
+    }
+    out
+}
+
+/// The active segments and canvas of each of a pass's `n` rows (K = 1).
+fn pass_segmentations(pass: &crate::model::Pass, n: usize, row: usize) -> Vec<Segmentation> {
+    (0..n)
+        .map(|r| Segmentation {
+            segments: pass
                 .segments
                 .iter()
                 .map(|it| it[r])
                 .filter(|s| s.active)
                 .map(|s| (s.a, s.b, s.skill))
-                .collect();
-            out.push(Segmentation {
-                segments,
-                canvas: canvas[r * row..(r + 1) * row].to_vec(),
-            });
-        }
-    }
-    out
+                .collect(),
+            canvas: pass.canvas[r * row..(r + 1) * row].to_vec(),
+        })
+        .collect()
+}
+
+/// Σ (x − canvas)² in standardised units.
+fn squared_error(x: &[f32], canvas: &[f32]) -> f64 {
+    x.iter()
+        .zip(canvas)
+        .map(|(a, b)| ((a - b) as f64).powi(2))
+        .sum()
 }
 
 /// Mean Gaussian log-likelihood with constants of the reconstructions.
@@ -309,4 +365,70 @@ fn score_against_truth(
     let true_trans =
         metrics::row_normalize(&metrics::transition_counts(&true_seqs, data.true_skills));
     m.conditioning_error = metrics::conditioning_error(conditioning, &labels.mapping, &true_trans);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::ModelConfig;
+    use rand::Rng;
+
+    const STEPS: usize = 40;
+
+    /// An untrained small model, its tensors, and `n` random 1-D trajectories
+    /// (two chunks when n > [`CHUNK`]).
+    fn setup(n: usize) -> (Skid, Vec<C2>, Inputs, Priors) {
+        let cfg = ModelConfig {
+            hidden: 8,
+            linear: 4,
+            skills: 4,
+            sub_steps: 10,
+            vae_hidden: vec![6, 5],
+            ..ModelConfig::default()
+        };
+        let skid = Skid::new(&cfg, STEPS, 1, &mut Pcg64::seed_from_u64(3));
+        let w = skid.tensors(&dfdx::prelude::Cpu::default());
+        let mut rng = Pcg64::seed_from_u64(7);
+        let mut draw =
+            |len: usize| -> Vec<f32> { (0..len).map(|_| rng.gen_range(-1.0..1.0)).collect() };
+        let inputs = Inputs {
+            n,
+            steps: STEPS,
+            dim: 1,
+            x: draw(n * STEPS),
+            p: draw(n * STEPS),
+            p_width: STEPS,
+        };
+        let priors = Priors {
+            p_sigma: 0.1,
+            mu_d: 0.0,
+            sigma_d: 1.0,
+            vae_sigma: 0.02,
+        };
+        (skid, w, inputs, priors)
+    }
+
+    #[test]
+    fn posterior_search_keeps_the_best_fit_and_repeats_with_its_seed() {
+        let n = CHUNK + 40;
+        let (skid, w, inputs, priors) = setup(n);
+        let eval = segment_all(&skid, &w, &inputs, priors);
+        // No draws: the test model's segmentation itself.
+        assert_eq!(segment_all_search(&skid, &w, &inputs, priors, 0, 1), eval);
+        let search = segment_all_search(&skid, &w, &inputs, priors, 8, 1);
+        assert_eq!(search.len(), n);
+        let row = STEPS;
+        let err = |s: &Segmentation, i: usize| {
+            squared_error(&inputs.x[i * row..(i + 1) * row], &s.canvas)
+        };
+        // Never a worse fit than the test model, and strictly better in some rows of both chunks.
+        let better: Vec<usize> = (0..n)
+            .filter(|&i| err(&search[i], i) < err(&eval[i], i))
+            .collect();
+        assert!((0..n).all(|i| err(&search[i], i) <= err(&eval[i], i)));
+        assert!(better.iter().any(|&i| i < CHUNK) && better.iter().any(|&i| i >= CHUNK));
+        // The same seed repeats to the bit; another seed draws other cuts.
+        assert_eq!(segment_all_search(&skid, &w, &inputs, priors, 8, 1), search);
+        assert_ne!(segment_all_search(&skid, &w, &inputs, priors, 8, 2), search);
+    }
 }

@@ -80,6 +80,10 @@ pub enum Sampling<'a, R: Rng> {
     },
     /// Evaluation: one sample, `z_d` at its mean, hard one-hot `z_s`.
     Eval,
+    /// Posterior search at test time (issue 19; not in the paper): one
+    /// reparameterised draw of `z_d` per row from q(z_d), hard one-hot `z_s`
+    /// as in `Eval` (`evaluation::segment_all_search` keeps the best of several).
+    Search { rng: &'a mut R },
 }
 
 /// One forward pass over a batch: taped terms for the objective, and plain
@@ -273,7 +277,7 @@ impl Skid {
         let dims = self.dims();
         let k = match &sampling {
             Sampling::Train { k, .. } => *k,
-            Sampling::Eval => 1,
+            Sampling::Eval | Sampling::Search { .. } => 1,
         };
         let m = batch * k;
         let (l, s) = (&self.layout, self.cfg.skills);
@@ -343,7 +347,7 @@ impl Skid {
 
             // 2. duration z_d = sigmoid(zt), zt ~ N(mu, sigma^2) reparameterised.
             let zt = match &mut sampling {
-                Sampling::Train { rng, .. } => {
+                Sampling::Train { rng, .. } | Sampling::Search { rng } => {
                     let eps: Vec<f32> = (0..m).map(|_| StandardNormal.sample(rng)).collect();
                     mu.retaped::<layers::Tape>()
                         + log_sigma.retaped::<layers::Tape>().exp()
@@ -507,7 +511,7 @@ impl Skid {
                 }
                 (y, skills)
             }
-            Sampling::Eval => {
+            Sampling::Eval | Sampling::Search { .. } => {
                 let skills = argmax_rows(&values(&logits), s);
                 let mut onehot = vec![0f32; m * s];
                 skills
