@@ -188,7 +188,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     print_placed(&mut placed);
-    println!("overcut, by true count: trajectories, of them with one skill in consecutive segments");
+    println!(
+        "overcut, by true count: trajectories, of them with one skill in consecutive segments"
+    );
     for (t, (all, rep)) in &repeats {
         println!("  {t}: {all}, {rep} ({:.2})", *rep as f64 / *all as f64);
     }
