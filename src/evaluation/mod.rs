@@ -370,23 +370,13 @@ fn score_against_truth(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::ModelConfig;
+    use crate::model::tests::{small_model, STEPS};
     use rand::Rng;
-
-    const STEPS: usize = 40;
 
     /// An untrained small model, its tensors, and `n` random 1-D trajectories
     /// (two chunks when n > [`CHUNK`]).
     fn setup(n: usize) -> (Skid, Vec<C2>, Inputs, Priors) {
-        let cfg = ModelConfig {
-            hidden: 8,
-            linear: 4,
-            skills: 4,
-            sub_steps: 10,
-            vae_hidden: vec![6, 5],
-            ..ModelConfig::default()
-        };
-        let skid = Skid::new(&cfg, STEPS, 1, &mut Pcg64::seed_from_u64(3));
+        let skid = small_model(1, |_| {});
         let w = skid.tensors(&dfdx::prelude::Cpu::default());
         let mut rng = Pcg64::seed_from_u64(7);
         let mut draw =

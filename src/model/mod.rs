@@ -628,4 +628,4 @@ fn argmax_rows(v: &[f32], s: usize) -> Vec<usize> {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

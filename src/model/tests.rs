@@ -8,11 +8,11 @@ use rand_pcg::Pcg64;
 use super::*;
 use crate::config::Conditioning;
 
-const STEPS: usize = 40;
+pub(crate) const STEPS: usize = 40;
 const BATCH: usize = 3;
 
-/// A small model for `STEPS` × `dim` data.
-fn small_model(dim: usize, edit: impl FnOnce(&mut ModelConfig)) -> Skid {
+/// A small model for `STEPS` × `dim` data (also the evaluation tests').
+pub(crate) fn small_model(dim: usize, edit: impl FnOnce(&mut ModelConfig)) -> Skid {
     let mut cfg = ModelConfig {
         hidden: 8,
         linear: 4,
