@@ -71,6 +71,17 @@ pub fn extract_forward<F: Float>(tau: &[F], a: F, b: F, dims: Dims, out: &mut [F
     }
 }
 
+/// [`extract_forward`] in f32 through the eight-sample kernel of [`lanes`] for
+/// D = 1, 2, 3 (bit-identical, docs/performance.md, change 18), the scalar one otherwise.
+pub fn extract_f32(tau: &[f32], a: f32, b: f32, dims: Dims, out: &mut [f32]) {
+    match dims.dim {
+        1 => lanes::extract::<1>(tau, a, b, dims, out),
+        2 => lanes::extract::<2>(tau, a, b, dims, out),
+        3 => lanes::extract::<3>(tau, a, b, dims, out),
+        _ => extract_forward_d::<f32, 0>(tau, a, b, dims, out),
+    }
+}
+
 /// [`extract_forward`] for `D` dimensions (0: any, read from `dims`), so the
 /// dimension loop unrolls (docs/performance.md, change 9).
 fn extract_forward_d<F: Float, const D: usize>(tau: &[F], a: F, b: F, dims: Dims, out: &mut [F]) {

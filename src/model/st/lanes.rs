@@ -44,6 +44,16 @@ pub fn insert_backward_scaled<const D: usize>(
     backward_with(args, Held::<f32, D>::new(g_x_hat))
 }
 
+/// `extract_forward` in f32 for D = 1, 2, 3: `out[j, d] = tau(A + j (B − A) / (L − 1))`.
+pub fn extract<const D: usize>(tau: &[f32], a: f32, b: f32, dims: Dims, out: &mut [f32]) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(window) = avx::extract_usable(a, b, dims.steps) {
+        // SAFETY: `extract_usable` checked that the CPU has AVX2.
+        return unsafe { avx::extract::<D>(tau, window, dims, out) };
+    }
+    super::extract_forward_d::<f32, D>(tau, a, b, dims, out)
+}
+
 #[cfg(target_arch = "x86_64")]
 mod avx {
     use std::arch::x86_64::*;
@@ -138,28 +148,83 @@ mod avx {
                 )
             }
         };
-        // lerp_at(u, L): truncation is floor where 0 < u < L − 1, the only case it is used.
-        let hi = _mm256_set1_ps((sub - 1) as i32 as f32);
-        let last = _mm256_set1_epi32((sub - 2) as i32);
-        let le0 = _mm256_cmp_ps::<_CMP_LE_OQ>(u, zero);
-        let gehi = _mm256_cmp_ps::<_CMP_GE_OQ>(u, hi);
-        let outside = _mm256_or_ps(le0, gehi);
-        let jm = _mm256_min_epi32(_mm256_cvttps_epi32(pick(outside, zero, u)), last);
-        let fm = _mm256_sub_ps(u, _mm256_cvtepi32_ps(jm));
-        let j = _mm256_castps_si256(pick(
-            le0,
-            zero,
-            pick(gehi, _mm256_castsi256_ps(last), _mm256_castsi256_ps(jm)),
-        ));
+        let (j, f, inside) = lerp(u, sub);
         Lanes {
             w: _mm256_mul_ps(lo, up),
             dw_da: _mm256_mul_ps(neg_dlo, up),
             dw_db: _mm256_mul_ps(lo, dup),
             du_da,
             du_db,
-            f: pick(le0, zero, pick(gehi, one, fm)),
-            inside: _mm256_xor_ps(outside, _mm256_castsi256_ps(_mm256_set1_epi32(-1))),
+            f,
+            inside,
             j,
+        }
+    }
+
+    /// [`lerp_at`]`(pos, n)` per lane: (left neighbour, weight of the right one, all
+    /// ones where the position is inside `[0, n − 1]`). Truncation is floor where
+    /// 0 < pos < n − 1, the only case it is used.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn lerp(pos: __m256, n: usize) -> (__m256i, __m256, __m256) {
+        let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
+        let hi = _mm256_set1_ps((n - 1) as i32 as f32);
+        let last = _mm256_set1_epi32((n - 2) as i32);
+        let le0 = _mm256_cmp_ps::<_CMP_LE_OQ>(pos, zero);
+        let gehi = _mm256_cmp_ps::<_CMP_GE_OQ>(pos, hi);
+        let outside = _mm256_or_ps(le0, gehi);
+        let jm = _mm256_min_epi32(_mm256_cvttps_epi32(pick(outside, zero, pos)), last);
+        let fm = _mm256_sub_ps(pos, _mm256_cvtepi32_ps(jm));
+        let j = _mm256_castps_si256(pick(
+            le0,
+            zero,
+            pick(gehi, _mm256_castsi256_ps(last), _mm256_castsi256_ps(jm)),
+        ));
+        let f = pick(le0, zero, pick(gehi, one, fm));
+        let inside = _mm256_xor_ps(outside, _mm256_castsi256_ps(_mm256_set1_epi32(-1)));
+        (j, f, inside)
+    }
+
+    /// The extract's window: None where a bound is not finite or the CPU lacks AVX2.
+    pub fn extract_usable(a: f32, b: f32, steps: usize) -> Option<(f32, f32)> {
+        let (pa, pb) = to_steps(a, b, steps);
+        (pa.is_finite() && pb.is_finite() && is_x86_feature_detected!("avx2")).then_some((pa, pb))
+    }
+
+    /// `extract_forward` for D = 1, 2, 3 from the window in step units, eight
+    /// sub-trajectory samples at a time.
+    #[target_feature(enable = "avx2")]
+    pub unsafe fn extract<const D: usize>(
+        tau: &[f32],
+        (pa, pb): (f32, f32),
+        dims: Dims,
+        out: &mut [f32],
+    ) {
+        let (steps, sub) = (dims.steps, dims.sub);
+        assert!(tau.len() == steps * D && out.len() == sub * D && steps >= 2);
+        // As the scalar kernel: one division per call.
+        let stride = (pb - pa) / ((sub - 1) as i32 as f32);
+        let (pa_v, stride_v, one) = (
+            _mm256_set1_ps(pa),
+            _mm256_set1_ps(stride),
+            _mm256_set1_ps(1.0),
+        );
+        for c in (0..sub).step_by(8) {
+            let jv = _mm256_add_epi32(
+                _mm256_set1_epi32(c as i32),
+                _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+            );
+            let s = _mm256_add_ps(pa_v, _mm256_mul_ps(stride_v, _mm256_cvtepi32_ps(jv)));
+            let (i, f, _) = lerp(s, steps);
+            let omf = _mm256_sub_ps(one, f);
+            let count = (sub - c).min(8);
+            for d in 0..D {
+                let (x0, x1) = neighbours::<D>(tau, i, d);
+                let v = store(_mm256_add_ps(_mm256_mul_ps(x0, omf), _mm256_mul_ps(x1, f)));
+                for (k, &v) in v.iter().enumerate().take(count) {
+                    out[(c + k) * D + d] = v;
+                }
+            }
         }
     }
 
@@ -171,7 +236,7 @@ mod avx {
         let row = _mm256_mullo_epi32(j, _mm256_set1_epi32(D as i32));
         let i0 = _mm256_add_epi32(row, _mm256_set1_epi32(d as i32));
         let i1 = _mm256_add_epi32(i0, _mm256_set1_epi32(D as i32));
-        // j is in [0, L − 2], so both rows are inside x_hat (L · D values).
+        // j is in [0, n − 2] (lerp), so both rows are inside the n rows of D values.
         let p = x_hat.as_ptr();
         (
             _mm256_i32gather_ps::<4>(p, i0),
@@ -291,14 +356,14 @@ mod avx {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{backward_with, insert_scaled_d, Dims, Edges, Held};
+    use super::super::{backward_with, extract_forward_d, insert_scaled_d, Dims, Edges, Held};
     use rand::{Rng, SeedableRng};
 
     fn bits(v: &[f32]) -> Vec<u32> {
         v.iter().map(|x| x.to_bits()).collect()
     }
 
-    /// The eight-step kernels against the scalar ones, to the bit: random windows
+    /// The eight-step kernels (insert, its backward, extract) against the scalar ones, to the bit: random windows
     /// (wide, narrow, floored to the minimum width, clipped at 1, at step 0), every
     /// edge mode, D = 1, 2, 3, several T and L, accumulating into non-zero buffers.
     #[test]
@@ -367,6 +432,14 @@ mod tests {
                         (rs.0.to_bits(), rs.1.to_bits()),
                         "insert backward (dL/da, dL/db), {what}"
                     );
+                    let (mut ef, mut es) = (vec![f32::NAN; sub * dim], vec![f32::NAN; sub * dim]);
+                    match dim {
+                        1 => super::extract::<1>(&g, a, b, dims, &mut ef),
+                        2 => super::extract::<2>(&g, a, b, dims, &mut ef),
+                        _ => super::extract::<3>(&g, a, b, dims, &mut ef),
+                    }
+                    extract_forward_d::<f32, 0>(&g, a, b, dims, &mut es);
+                    assert_eq!(bits(&ef), bits(&es), "extract, {what}");
                     windows += 1;
                 }
             }
