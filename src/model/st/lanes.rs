@@ -1,5 +1,5 @@
-//! The insert transformer's f32 kernels, eight steps of a window at a time
-//! (AVX2; docs/performance.md, change 18).
+//! The spatial transformers' f32 kernels (insert, its backward, extract), eight
+//! steps of a window at a time (AVX2; docs/performance.md, change 18).
 //!
 //! The scalar kernels of the parent module compute, step by step, the window
 //! weight and its derivatives ([`Frame::at`]), the interpolation position
@@ -7,7 +7,8 @@
 //! canvas or the gradient. Only that last addition depends on the step
 //! before. So these kernels compute everything else for eight steps at once
 //! in vector registers, with selects where the scalar code branches, and keep
-//! the additions in a short scalar loop in step order.
+//! the additions in a short scalar loop in step order. The extract has no
+//! such addition: eight samples are computed and stored at once.
 //!
 //! Every value goes through the same IEEE operations in the same order as in
 //! the scalar kernels (a select picks one of the values the branch would
@@ -60,14 +61,14 @@ mod avx {
 
     use super::super::{span, to_steps, Accumulator, BackwardArgs, Dims, Edges, Frame, Held};
 
-    /// A window in step units and its span; None where the bounds are not finite
-    /// or the CPU lacks AVX2.
+    /// An insert window in step units and its span.
     pub struct Window {
         frame: Frame<f32>,
         t0: usize,
         n: usize,
     }
 
+    /// The insert's window; None where a bound is not finite or the CPU lacks AVX2.
     pub fn usable(a: f32, b: f32, edges: Edges, dims: Dims) -> Option<Window> {
         let (pa, pb) = to_steps(a, b, dims.steps);
         if !(pa.is_finite() && pb.is_finite() && is_x86_feature_detected!("avx2")) {
