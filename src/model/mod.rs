@@ -469,7 +469,7 @@ impl Skid {
         let mut out = vec![0f32; rows.len() * row_out];
         for (r, &traj) in rows.iter().enumerate() {
             let tau = &x[traj * row_in..(traj + 1) * row_in];
-            st::extract_f32(
+            st::extract_forward(
                 tau,
                 a[r],
                 b[r],
