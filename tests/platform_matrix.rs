@@ -66,6 +66,20 @@ fn qemu() -> Result<PathBuf, String> {
     }
 }
 
+/// `qemu-x86_64`, or None after printing SKIPPED (a failure under `SKID_REQUIRE_QEMU=1`).
+fn qemu_or_skip() -> Option<PathBuf> {
+    match qemu() {
+        Ok(q) => Some(q),
+        Err(why) if std::env::var("SKID_REQUIRE_QEMU").as_deref() == Ok("1") => {
+            panic!("SKID_REQUIRE_QEMU=1 but {why}")
+        }
+        Err(why) => {
+            say!("SKIPPED: {why}");
+            None
+        }
+    }
+}
+
 /// The configs of the matrix, as (name, JSON), written by `skid train --print-config`.
 fn configs(dir: &Path) -> Vec<(String, PathBuf)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -177,15 +191,8 @@ fn train(qemu: &Path, cpu: Option<&str>, config: &Path, out: &Path) -> Run {
 
 #[test]
 fn outputs_are_bit_identical_across_cpu_models_with_fma() {
-    let qemu = match qemu() {
-        Ok(q) => q,
-        Err(why) if std::env::var("SKID_REQUIRE_QEMU").as_deref() == Ok("1") => {
-            panic!("SKID_REQUIRE_QEMU=1 but {why}")
-        }
-        Err(why) => {
-            say!("SKIPPED: {why}");
-            return;
-        }
+    let Some(qemu) = qemu_or_skip() else {
+        return;
     };
     let tmp = tempfile::tempdir().unwrap();
     let configs = configs(tmp.path());
@@ -269,6 +276,35 @@ fn outputs_are_bit_identical_across_cpu_models_with_fma() {
     }
     if !native_inside {
         say!("native is outside the guarantee here; compared the emulated models only");
+    }
+}
+
+/// The eight-step spatial-transformer kernels equal the scalar ones to the bit
+/// under every model (`skid bench --check-kernels`, 3,000 random windows), a
+/// finer check than the trainings above: with `vgatherdps` in the kernels
+/// qemu computed one window of 3,000 differently (docs/performance.md, change 18).
+#[test]
+fn the_eight_step_kernels_equal_the_scalar_ones_under_every_model() {
+    let Some(qemu) = qemu_or_skip() else {
+        return;
+    };
+    for model in GUARANTEED.iter().chain([&CONTROL]) {
+        let o = Command::new(&qemu)
+            .args(["-cpu", model])
+            .arg(skid())
+            .args(["bench", "--check-kernels"])
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{model}: {stdout}{stderr}");
+        let expected = if *model == CONTROL {
+            "no AVX2"
+        } else {
+            "equal the scalar ones on 3000 windows"
+        };
+        assert!(stdout.contains(expected), "{model}: {stdout}");
+        say!("kernels under {model}: {}", stdout.trim());
     }
 }
 

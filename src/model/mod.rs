@@ -469,7 +469,7 @@ impl Skid {
         let mut out = vec![0f32; rows.len() * row_out];
         for (r, &traj) in rows.iter().enumerate() {
             let tau = &x[traj * row_in..(traj + 1) * row_in];
-            st::extract_forward(
+            st::extract_f32(
                 tau,
                 a[r],
                 b[r],

@@ -22,6 +22,9 @@ use num_traits::Float;
 
 use super::layers::values;
 
+mod lanes;
+pub use lanes::check_against_scalar;
+
 /// Smallest window width in steps; keeps `u = (t - A) / (B - A)` finite.
 const MIN_WIDTH: f64 = 1e-3;
 
@@ -66,6 +69,17 @@ pub fn extract_forward<F: Float>(tau: &[F], a: F, b: F, dims: Dims, out: &mut [F
         2 => extract_forward_d::<F, 2>(tau, a, b, dims, out),
         3 => extract_forward_d::<F, 3>(tau, a, b, dims, out),
         _ => extract_forward_d::<F, 0>(tau, a, b, dims, out),
+    }
+}
+
+/// [`extract_forward`] in f32 through the eight-sample kernel of [`lanes`] for
+/// D = 1, 2, 3 (bit-identical, docs/performance.md, change 18), the scalar one otherwise.
+pub fn extract_f32(tau: &[f32], a: f32, b: f32, dims: Dims, out: &mut [f32]) {
+    match dims.dim {
+        1 => lanes::extract::<1>(tau, a, b, dims, out),
+        2 => lanes::extract::<2>(tau, a, b, dims, out),
+        3 => lanes::extract::<3>(tau, a, b, dims, out),
+        _ => extract_forward_d::<f32, 0>(tau, a, b, dims, out),
     }
 }
 
@@ -563,6 +577,27 @@ pub fn insert<T: Tape<f32, Cpu>>(
     out.put_tape(tape)
 }
 
+/// [`insert_scaled`] in f32 through the window-at-once kernels of [`lanes`] for D = 1, 2, 3
+/// (bit-identical, docs/performance.md, change 18), the scalar kernel otherwise.
+fn insert_f32(args: (&[f32], f32, f32, Edges, Dims, f32), canvas: &mut [f32]) {
+    match args.4.dim {
+        1 => lanes::insert_scaled::<1>(args, canvas),
+        2 => lanes::insert_scaled::<2>(args, canvas),
+        3 => lanes::insert_scaled::<3>(args, canvas),
+        _ => insert_scaled_d::<f32, 0>(args, canvas),
+    }
+}
+
+/// [`insert_backward_scaled`] in f32, as [`insert_f32`] chooses its kernel.
+fn insert_backward_f32(args: BackwardArgs<f32>, g_x_hat: &mut [f32]) -> (f32, f32) {
+    match args.4.dim {
+        1 => lanes::insert_backward_scaled::<1>(args, g_x_hat),
+        2 => lanes::insert_backward_scaled::<2>(args, g_x_hat),
+        3 => lanes::insert_backward_scaled::<3>(args, g_x_hat),
+        dim => backward_with(args, Direct { dst: g_x_hat, dim }),
+    }
+}
+
 /// One segment of every row: decoded sub-trajectories and window bounds, taped.
 pub struct Placed<T> {
     pub x_hat: T2<T>,
@@ -607,13 +642,15 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
     let mut canvas = vec![0f32; m * row_out];
     for (xv, av, bv, _, _, _, edges, scale) in &saved {
         for r in (0..m).filter(|&r| scale[r] != 0.0) {
-            insert_scaled(
-                &xv[r * row_in..(r + 1) * row_in],
-                av[r],
-                bv[r],
-                edges[r],
-                dims,
-                scale[r],
+            insert_f32(
+                (
+                    &xv[r * row_in..(r + 1) * row_in],
+                    av[r],
+                    bv[r],
+                    edges[r],
+                    dims,
+                    scale[r],
+                ),
                 &mut canvas[r * row_out..(r + 1) * row_out],
             );
         }
@@ -652,13 +689,15 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
             for r in (0..m).filter(|&r| scale[r] != 0.0) {
                 // d ll / d canvas = resid, times the row's upstream gradient and scale.
                 let g_row = (&resid[r * row_out..(r + 1) * row_out], g_ll[r], scale[r]);
-                (g_a[r], g_b[r]) = insert_backward_scaled(
-                    &xv[r * row_in..(r + 1) * row_in],
-                    av[r],
-                    bv[r],
-                    edges[r],
-                    dims,
-                    g_row,
+                (g_a[r], g_b[r]) = insert_backward_f32(
+                    (
+                        &xv[r * row_in..(r + 1) * row_in],
+                        av[r],
+                        bv[r],
+                        edges[r],
+                        dims,
+                        g_row,
+                    ),
                     &mut g_x[r * row_in..(r + 1) * row_in],
                 );
             }
