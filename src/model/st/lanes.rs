@@ -242,11 +242,19 @@ mod avx {
         // j is in [0, n − 2] (lerp), so both rows are inside the n rows of D values.
         // Scalar loads, not `vgatherdps`: with the gather the kernels' test failed under
         // every qemu CPU model (natively it passed; docs/performance.md, change 18).
-        let (mut a0, mut a1) = ([0i32; 8], [0i32; 8]);
-        _mm256_storeu_si256(a0.as_mut_ptr() as *mut __m256i, i0);
-        _mm256_storeu_si256(a1.as_mut_ptr() as *mut __m256i, i1);
-        let g0: [f32; 8] = std::array::from_fn(|k| x_hat[a0[k] as usize]);
-        let g1: [f32; 8] = std::array::from_fn(|k| x_hat[a1[k] as usize]);
+        // One bounds check for all sixteen loads: every i0 ≥ 0 and i1 < len.
+        let below = _mm256_cmpgt_epi32(_mm256_setzero_si256(), i0);
+        let above = _mm256_cmpgt_epi32(i1, _mm256_set1_epi32(x_hat.len() as i32 - 1));
+        assert!(
+            _mm256_movemask_epi8(_mm256_or_si256(below, above)) == 0,
+            "lanes: an interpolation row outside x_hat"
+        );
+        let mut at = [0i32; 8];
+        _mm256_storeu_si256(at.as_mut_ptr() as *mut __m256i, i0);
+        let p = x_hat.as_ptr();
+        // SAFETY: checked above, at[k] and at[k] + D are in 0..x_hat.len().
+        let g0: [f32; 8] = std::array::from_fn(|k| unsafe { *p.add(at[k] as usize) });
+        let g1: [f32; 8] = std::array::from_fn(|k| unsafe { *p.add(at[k] as usize + D) });
         (_mm256_loadu_ps(g0.as_ptr()), _mm256_loadu_ps(g1.as_ptr()))
     }
 
