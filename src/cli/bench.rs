@@ -46,6 +46,10 @@ pub fn run(args: BenchArgs) -> Result<()> {
 }
 
 fn check_kernels(per_shape: usize) -> Result<()> {
+    anyhow::ensure!(
+        per_shape > 0,
+        "--check-kernels N needs N ≥ 1 windows per shape (default 200)"
+    );
     match crate::model::st::check_against_scalar(per_shape) {
         Ok(0) => {
             println!("kernels: no AVX2 on this CPU; the scalar kernels run, nothing to compare")
