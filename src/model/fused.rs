@@ -8,12 +8,15 @@
 //! place; the backward pass walks the layers in reverse. Values follow the
 //! unfused dfdx graph operation by operation (same matmuls, same addition
 //! order), so only the summation order of the gradients' reductions differs.
+//! The products gemm would run in its FMA microkernel with at most 64 inner and
+//! output columns run in [`super::narrow`] (change 17), which gives gemm's bits.
 
 use dfdx::prelude::*;
 use dfdx::tensor::Tape as _;
 
 use super::fastmath::{elu_in_place, tanh_in_place};
 use super::layers::{values, Tape, C2, T2};
+use super::narrow;
 
 /// A row-major operand of [`gemm`], possibly read transposed.
 #[derive(Clone, Copy)]
@@ -65,6 +68,31 @@ fn gemm(dst: &mut [f32], acc: bool, a: View, b: View, (m, k, n): (usize, usize, 
 /// `dst` must be valid for m × n writes (and reads when `acc`), and the strides of
 /// `a` and `b` must stay inside their slices for an m × k and a k × n operand.
 unsafe fn gemm_raw(dst: *mut f32, acc: bool, a: View, b: View, (m, k, n): (usize, usize, usize)) {
+    // Products of row-major rows with at most 64 inner and output columns (the
+    // forward products and input gradients of every layer here) run in
+    // `narrow`, which skips gemm's packing and tiles and sums in the order gemm
+    // does: the same bits (docs/performance.md, change 17). The weight gradients
+    // (`a` transposed, inner size M) stay with gemm.
+    if a.cs == 1 && a.rs == k as isize && m >= 2 && narrow::takes(k, n) && narrow::fma_here() {
+        let strides = (b.rs as usize, b.cs as usize);
+        // SAFETY: the caller's guarantee on dst and on the operands' strides.
+        unsafe {
+            match narrow::equals_gemm(m, k, n) {
+                true => narrow::product(dst, acc, a.p, b.p, strides, (m, k, n)),
+                false => narrow::gevv2(dst, acc, a.p, b.p, strides, (m, n)),
+            }
+        }
+        return;
+    }
+    // SAFETY: the caller's guarantees.
+    unsafe { gemm_only(dst, acc, a, b, (m, k, n)) }
+}
+
+/// [`gemm_raw`] always through gemm.
+///
+/// # Safety
+/// As for [`gemm_raw`].
+unsafe fn gemm_only(dst: *mut f32, acc: bool, a: View, b: View, (m, k, n): (usize, usize, usize)) {
     gemm::gemm(
         m,
         n,
@@ -500,6 +528,74 @@ mod tests {
             skip,
             elu,
         }
+    }
+
+    /// Change 17 keeps every bit: `gemm_raw`, which runs the narrow products in
+    /// `narrow`, equals gemm alone to the bit for m = 1, 2, 67 and the step's 1280
+    /// rows, k, n = 1..=64 (a seventh of them at 1280 rows), `b` plain and
+    /// transposed, with and without accumulation.
+    #[test]
+    fn narrow_products_equal_gemm_to_the_bit() {
+        if !narrow::fma_here() {
+            eprintln!("no AVX + FMA: the narrow kernels are not used here");
+            return;
+        }
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(17);
+        let mut rand =
+            |len: usize| -> Vec<f32> { (0..len).map(|_| rng.gen_range(-1.5f32..1.5)).collect() };
+        let run = |routed: bool, (m, k, n), bt: bool, acc, a: &[f32], b: &[f32], d: &[f32]| {
+            let mut dst = d.to_vec();
+            let a = View {
+                p: a,
+                rs: k as isize,
+                cs: 1,
+            };
+            let b = match bt {
+                false => View {
+                    p: b,
+                    rs: n as isize,
+                    cs: 1,
+                },
+                true => View {
+                    p: b,
+                    rs: 1,
+                    cs: k as isize,
+                },
+            };
+            // SAFETY: dst is m × n; a is a dense m × k and b a dense k × n operand.
+            unsafe {
+                match routed {
+                    true => gemm_raw(dst.as_mut_ptr(), acc, a, b, (m, k, n)),
+                    false => gemm_only(dst.as_mut_ptr(), acc, a, b, (m, k, n)),
+                }
+            }
+            dst
+        };
+        let mut checked = 0;
+        for m in [1, 2, 67, 1280] {
+            for k in 1..=64 {
+                for n in 1..=64 {
+                    if m == 1280 && (k * n) % 7 != 0 {
+                        continue;
+                    }
+                    let (a, b, d) = (rand(m * k), rand(k * n), rand(m * n));
+                    for (bt, acc) in [(false, false), (false, true), (true, false), (true, true)] {
+                        let want = run(false, (m, k, n), bt, acc, &a, &b, &d);
+                        let got = run(true, (m, k, n), bt, acc, &a, &b, &d);
+                        let same = want
+                            .iter()
+                            .zip(&got)
+                            .all(|(x, y)| x.to_bits() == y.to_bits());
+                        assert!(
+                            same,
+                            "({m}, {k}, {n}) b transposed {bt} accumulate {acc}: differs from gemm"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 40_000, "{checked} products checked");
     }
 
     #[test]

@@ -18,6 +18,7 @@
 pub mod fastmath;
 pub mod fused;
 pub mod layers;
+pub mod narrow;
 pub mod params;
 pub mod preprocess;
 pub mod slots;
