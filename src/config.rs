@@ -449,13 +449,6 @@ fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
             "list the skill ids this phase shows",
         ));
     }
-    if t.validation > 0 {
-        return Err(bad(
-            "train.validation",
-            t.validation,
-            "a validation split is not made with train.phases (each phase trains on its own subset); use 0",
-        ));
-    }
     if t.restarts.at_phases {
         let ends = starts.iter().skip(2).copied().chain([t.iterations]);
         let short = starts

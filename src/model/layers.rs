@@ -12,10 +12,19 @@ pub type C2 = Tensor<(usize, usize), f32, Cpu>;
 /// The values of a tensor built by an op (contiguous, not a broadcast or permuted
 /// view), in one memcpy: dfdx's `as_vec` walks an index iterator element by element,
 /// which showed up at 6 % of a step. A broadcast view has fewer stored values than
-/// its shape and makes `copy_into` panic rather than return wrong data.
+/// its shape and makes `copy_into` panic rather than return wrong data. The buffer
+/// is not zero-filled first: that memset was 4 % of a 1-D step (docs/performance.md,
+/// change 19).
 pub fn values<S: Shape, T>(t: &Tensor<S, f32, Cpu, T>) -> Vec<f32> {
-    let mut v = vec![0.0; t.shape().num_elements()];
-    t.copy_into(&mut v);
+    let n = t.shape().num_elements();
+    let mut v = Vec::with_capacity(n);
+    // SAFETY: the slice is the vector's capacity of n f32s (any bit pattern is an
+    // f32). `copy_into` is `copy_from_slice`, which writes all n values and reads
+    // none, or panics (lengths differ) before writing, and then the length stays 0.
+    unsafe {
+        t.copy_into(std::slice::from_raw_parts_mut(v.as_mut_ptr(), n));
+        v.set_len(n);
+    }
     v
 }
 

@@ -116,7 +116,7 @@ impl Inputs {
         self.rows(&self.spread_rows(n))
     }
 
-    fn spread_rows(&self, n: usize) -> Vec<usize> {
+    pub fn spread_rows(&self, n: usize) -> Vec<usize> {
         let n = n.min(self.n);
         (0..n).map(|i| i * self.n / n.max(1)).collect()
     }

@@ -130,6 +130,16 @@ pub struct Setup {
     pub validation: Option<Inputs>,
 }
 
+/// `rows` without the entries at `drop` (sorted indices).
+fn without_rows<T: Clone>(rows: &[T], drop: &[usize]) -> Vec<T> {
+    let mut drop = drop.iter().peekable();
+    let keep = |i: &usize| match drop.peek() {
+        Some(&&d) if d == *i => drop.next().is_none(),
+        _ => true,
+    };
+    (0..rows.len()).filter(keep).map(|i| rows[i].clone()).collect()
+}
+
 /// Training trajectories (spread over the training set) that score restarts.
 const RESTART_SCORE_ROWS: usize = 600;
 
@@ -137,7 +147,7 @@ impl Setup {
     /// Generates the data and builds the model with freshly initialised parameters.
     pub fn new(cfg: &RunConfig) -> Result<(Self, State)> {
         cfg.validate()?;
-        let data = data::generate(&cfg.data).context("generating the data set")?;
+        let mut data = data::generate(&cfg.data).context("generating the data set")?;
         let stdz = Standardizer::fit(&data);
         let pre = cfg.model.preprocess;
         let (train, vel) = Inputs::new(&data.train, data.steps, data.dim, &stdz, None, pre);
@@ -151,6 +161,11 @@ impl Setup {
                     train.n
                 );
                 let (rest, held) = train.hold_out(v);
+                if !cfg.train.phases.is_empty() {
+                    // Each phase rebuilds `train` from `data.train`: without the
+                    // held-out trajectories, or they would train there.
+                    data.train = without_rows(&data.train, &train.spread_rows(v));
+                }
                 (rest, Some(held))
             }
         };
@@ -710,5 +725,50 @@ impl CurveRow {
             shown_skills: None,
             validation_ll: None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn without_rows_drops_exactly_the_given_indices() {
+        assert_eq!(without_rows(&[10, 11, 12, 13, 14], &[0, 2, 4]), [11, 13]);
+        assert_eq!(without_rows(&[10, 11], &[]), [10, 11]);
+    }
+
+    /// With `train.validation` and `train.phases`, no held-out trajectory is
+    /// among the training trajectories of any phase (each phase rebuilds
+    /// `train` from the data set).
+    #[test]
+    fn held_out_trajectories_train_in_no_phase() {
+        let mut j = serde_json::to_value(RunConfig::preset("synthetic-1d").unwrap()).unwrap();
+        j["data"]["source"]["train_per_count"] = 30.into();
+        j["data"]["source"]["test_per_count"] = 2.into();
+        j["train"]["validation"] = 20.into();
+        j["train"]["phases"] = serde_json::json!([
+            {"start": 0, "skills": [0, 2]},
+            {"start": 8, "skills": [0, 1, 2, 3, 4, 5]}
+        ]);
+        let cfg: RunConfig = serde_json::from_value(j).unwrap();
+        let (mut setup, _) = Setup::new(&cfg).unwrap();
+        let held = setup.validation.clone().unwrap();
+        let row = |x: &Inputs, i: usize| x.gather(&[i]).0;
+        let held_rows: Vec<Vec<f32>> = (0..held.n).map(|i| row(&held, i)).collect();
+        for k in 0..2 {
+            setup.enter_phase(k).unwrap();
+            let n = setup.train.n;
+            assert!(n > 0, "phase {k} trains on something");
+            for i in 0..n {
+                assert!(
+                    !held_rows.contains(&row(&setup.train, i)),
+                    "phase {k}: training row {i} is a held-out trajectory"
+                );
+            }
+        }
+        // The last phase shows every skill: all but the held-out trajectories.
+        let all = data::generate(&cfg.data).unwrap().train.len();
+        assert_eq!(setup.train.n, all - held.n);
     }
 }
