@@ -200,7 +200,11 @@ pub fn flops_per_iteration(cfg: &RunConfig, dim: usize) -> f64 {
     once + n * (per_iter + elementwise)
 }
 
-/// The f32 matmul rate in FLOP/s of one thread, through dfdx's gemm path.
+/// The f32 matmul rate in FLOP/s of one thread, through dfdx's gemm path: the
+/// best of 30 products of 768 × 768 matrices (about 0.3 s). With the best of 5
+/// the floor of one config moved by ±25 % between invocations on a shared
+/// machine (docs/performance.md, 2026-12-22 04:14 table); a floor is the
+/// fastest the core does, so more tries only tighten it.
 pub fn matmul_rate() -> f64 {
     let dev = Cpu::default();
     let n = 768;
@@ -208,7 +212,7 @@ pub fn matmul_rate() -> f64 {
     let b: Tensor<(usize, usize), f32, Cpu> = dev.ones_like(&(n, n));
     let _ = a.clone().matmul(b.clone());
     let mut best = f64::INFINITY;
-    for _ in 0..5 {
+    for _ in 0..30 {
         let t0 = Instant::now();
         let c = a.clone().matmul(b.clone());
         std::hint::black_box(c);
