@@ -1122,7 +1122,8 @@ mod tests {
                 }];
             })
             .as_deref(),
-            Some("train.validation")
+            None,
+            "a validation split with phases is allowed (held out of every phase)"
         );
     }
 

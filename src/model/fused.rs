@@ -11,6 +11,8 @@
 //! The products gemm would run in its FMA microkernel with at most 64 inner and
 //! output columns run in [`super::narrow`] (change 17), which gives gemm's bits.
 
+use std::rc::Rc;
+
 use dfdx::prelude::*;
 use dfdx::tensor::Tape as _;
 
@@ -205,7 +207,16 @@ fn add_grad(
 /// skip input of the layers that have a skip weight; with `x_grad` false the
 /// input is data (the detached library input) and gets no gradient.
 pub fn mlp(x: T2, z: Option<T2>, layers: &[Dense], x_grad: bool) -> T2 {
+    let xv = Rc::new(values(&x));
+    mlp_on(x, xv, z, layers, x_grad)
+}
+
+/// [`mlp`] with `x`'s values at hand (`xv`, shared with the op that made them,
+/// so they are not copied out of the tensor again: docs/performance.md, change
+/// 20). The values are the same, so is every bit.
+pub fn mlp_on(x: T2, xv: Rc<Vec<f32>>, z: Option<T2>, layers: &[Dense], x_grad: bool) -> T2 {
     let m = x.shape().0;
+    assert_eq!(xv.len(), x.shape().num_elements(), "mlp: input values");
     let (x, mut tape) = x.split_tape();
     let z = z.map(|z| {
         let (z, tz) = z.split_tape();
@@ -215,11 +226,15 @@ pub fn mlp(x: T2, z: Option<T2>, layers: &[Dense], x_grad: bool) -> T2 {
     let zv = z.as_ref().map(|z| (values(z), z.shape().1));
     // Each weight is read out of its tensor once, for both passes.
     let mut saved = Saved::new(layers, &x, z.as_ref());
-    // acts[l] is the input of layer l; acts[L] the output.
-    let mut acts = vec![values(&x)];
+    // acts.outs[l] is the output of layer l; layer 0 reads acts.input.
+    let mut acts = Acts {
+        input: xv,
+        outs: Vec::with_capacity(layers.len()),
+    };
     for (layer, sl) in layers.iter().zip(&saved.layers) {
         let (k, n) = sl.sizes;
-        let mut y = gemm_new(plain(&acts[acts.len() - 1], k), plain(&sl.w, n), (m, k, n));
+        let src = acts.input_of(acts.outs.len());
+        let mut y = gemm_new(plain(src, k), plain(&sl.w, n), (m, k, n));
         add_rows(&mut y, &values(layer.b));
         if let (Some((ws, _)), Some((zv, s))) = (&sl.skip, &zv) {
             gemm(&mut y, true, plain(zv, *s), plain(ws, n), (m, *s, n));
@@ -227,20 +242,36 @@ pub fn mlp(x: T2, z: Option<T2>, layers: &[Dense], x_grad: bool) -> T2 {
         if sl.elu {
             elu_in_place(&mut y);
         }
-        acts.push(y);
+        acts.outs.push(y);
     }
     let out_cols = layers.last().map_or(x.shape().1, |l| l.sizes().1);
     // The backward pass reads the output only through an ELU's derivative: without
     // one on the last layer the output moves into the tensor instead of being copied.
-    let last = acts.len() - 1;
-    let out_values = match saved.layers.last() {
-        Some(l) if !l.elu => std::mem::take(&mut acts[last]),
-        _ => acts[last].clone(),
+    let out_values = match (saved.layers.last(), acts.outs.last_mut()) {
+        (Some(l), Some(y)) if !l.elu => std::mem::take(y),
+        (_, Some(y)) => y.clone(),
+        (_, None) => acts.input.to_vec(),
     };
     let out = x.device().tensor_from_vec(out_values, (m, out_cols));
     saved.out = Some(out.clone());
     tape.add_backward_op(move |grads| saved.backward(grads, acts, zv, x_grad));
     out.put_tape(tape)
+}
+
+/// The activations of an [`mlp`] pass: its input and each layer's output.
+struct Acts {
+    input: Rc<Vec<f32>>,
+    outs: Vec<Vec<f32>>,
+}
+
+impl Acts {
+    /// The input of layer `l`.
+    fn input_of(&self, l: usize) -> &[f32] {
+        match l {
+            0 => &self.input,
+            _ => &self.outs[l - 1],
+        }
+    }
 }
 
 /// A tape-free handle whose id keys a gradient (dfdx keeps its ghost type private;
@@ -294,7 +325,7 @@ impl Saved {
     fn backward(
         self,
         grads: &mut Gradients<f32, Cpu>,
-        acts: Vec<Vec<f32>>,
+        acts: Acts,
         zv: Option<(Vec<f32>, usize)>,
         x_grad: bool,
     ) -> Result<(), dfdx::tensor::CpuError> {
@@ -308,10 +339,16 @@ impl Saved {
         for (l, layer) in self.layers.iter().enumerate().rev() {
             let (k, n) = layer.sizes;
             if layer.elu {
-                elu_backward(&mut g, &acts[l + 1]);
+                elu_backward(&mut g, &acts.outs[l]);
             }
             let gw = grads.get_or_alloc_mut(&layer.gw)?;
-            gemm(gw, true, trans(&acts[l], k), plain(&g, n), (k, m, n));
+            gemm(
+                gw,
+                true,
+                trans(acts.input_of(l), k),
+                plain(&g, n),
+                (k, m, n),
+            );
             add_col_sums(grads.get_or_alloc_mut(&layer.gb)?, &g);
             if let (Some((ws, gs)), Some((zv, s)), Some(gz)) = (&layer.skip, &zv, &mut gz) {
                 gemm(
@@ -346,15 +383,25 @@ pub struct RnnWeights<'a> {
 
 /// One RNN step as one op: `h = tanh(xp[rows] + h_prev W_h + z_d w_zd + c w_c)`, summed in
 /// that order. `xp` (B, H) is the input projection of each trajectory, shared by
-/// its K rows through `rows` (M,).
-pub fn rnn_step(xp: &T2, rows: &[usize], h_prev: T2, zd: T2, c: T2, w: &RnnWeights) -> T2 {
+/// its K rows through `rows` (M,). `hv` holds `h_prev`'s values (returned by
+/// the step before, so they are not copied out of its tensor again: change 20);
+/// the step returns h and its values.
+pub fn rnn_step(
+    xp: &T2,
+    rows: &[usize],
+    (h_prev, hv): (T2, Rc<Vec<f32>>),
+    zd: T2,
+    c: T2,
+    w: &RnnWeights,
+) -> (T2, Rc<Vec<f32>>) {
     let (m, hd) = *h_prev.shape();
     let (xp, txp) = xp.retaped::<Tape>().split_tape();
     let (h_prev, th) = h_prev.split_tape();
     let (zd, tz) = zd.split_tape();
     let (c, tc) = c.split_tape();
     let mut tape = txp.merge(th).merge(tz).merge(tc);
-    let (xpv, hv, zv, cv) = (values(&xp), values(&h_prev), values(&zd), values(&c));
+    assert_eq!(hv.len(), m * hd, "rnn_step: h_prev values");
+    let (xpv, zv, cv) = (values(&xp), values(&zd), values(&c));
     let (wh, wz, wc) = (values(w.w_h), values(w.w_zd), values(w.w_c));
     let mut pre = gemm_new(plain(&hv, hd), plain(&wh, hd), (m, hd, hd));
     for (r, row) in pre.chunks_exact_mut(hd).enumerate() {
@@ -364,7 +411,8 @@ pub fn rnn_step(xp: &T2, rows: &[usize], h_prev: T2, zd: T2, c: T2, w: &RnnWeigh
         }
     }
     tanh_in_place(&mut pre);
-    let out = xp.device().tensor_from_vec(pre.clone(), (m, hd));
+    let pre = Rc::new(pre);
+    let out = xp.device().tensor_from_vec(pre.to_vec(), (m, hd));
     let ghosts = [
         xp.clone(),
         h_prev.clone(),
@@ -374,11 +422,14 @@ pub fn rnn_step(xp: &T2, rows: &[usize], h_prev: T2, zd: T2, c: T2, w: &RnnWeigh
     ];
     let wg = [w.w_h.clone(), w.w_zd.clone(), w.w_c.clone()];
     let rows = rows.to_vec();
+    let h_values = pre.clone();
     tape.add_backward_op(move |grads| {
         let [gxp, gh, gzd, gc, gout] = &ghosts;
         let mut g = take_grad(grads, gout)?;
         // tanh' = 1 − h², as dfdx computes it from the output.
-        g.iter_mut().zip(&pre).for_each(|(g, &h)| *g *= 1.0 - h * h);
+        g.iter_mut()
+            .zip(pre.iter())
+            .for_each(|(g, &h)| *g *= 1.0 - h * h);
         let mut g_xp = vec![0f32; xpv.len()];
         for (r, row) in g.chunks_exact(hd).enumerate() {
             let dst = &mut g_xp[rows[r] * hd..(rows[r] + 1) * hd];
@@ -417,7 +468,7 @@ pub fn rnn_step(xp: &T2, rows: &[usize], h_prev: T2, zd: T2, c: T2, w: &RnnWeigh
         }
         Ok(())
     });
-    out.put_tape(tape)
+    (out.put_tape(tape), h_values)
 }
 
 /// The VAE reconstruction term `−½ Σ_j (x̂ − τ̄)² / σ²` per row (Eq. 3, the
@@ -700,7 +751,16 @@ mod tests {
             w_c: &wc,
         };
         let xp_t = xp.retaped::<Tape>();
-        let y = rnn_step(&xp_t, &rows, h.retaped(), zd.retaped(), c.retaped(), &w);
+        let hv = Rc::new(h.as_vec());
+        let (y, yv) = rnn_step(
+            &xp_t,
+            &rows,
+            (h.retaped(), hv),
+            zd.retaped(),
+            c.retaped(),
+            &w,
+        );
+        assert_eq!(*yv, y.as_vec(), "the returned values are h's");
         let xg = xp
             .retaped::<Tape>()
             .gather(dev.tensor_from_vec(rows.clone(), (m,)));

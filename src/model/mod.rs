@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{ModelConfig, SkillSample};
 use crate::objective::{kl_normal, transition_log_lik};
-use fused::{mlp, rnn_step, vae_log_lik, Dense, RnnWeights};
+use fused::{mlp, mlp_on, rnn_step, vae_log_lik, Dense, RnnWeights};
 use layers::{affine, values, C2, T2};
 pub use params::{AdamW, ParamStore};
 use st::{Dims, Edges};
@@ -134,6 +134,8 @@ pub struct Segment {
 /// Per-row state carried from one iteration to the next.
 struct Carry {
     h: T2,
+    /// h's values, shared with the ops that read them (docs/performance.md, change 20).
+    hv: std::rc::Rc<Vec<f32>>,
     zd: T2,
     c: T2,
     zs: Option<T2>,
@@ -298,6 +300,7 @@ impl Skid {
 
         let mut carry = Carry {
             h: taped(zeros(self.cfg.hidden)),
+            hv: std::rc::Rc::new(vec![0.0; m * self.cfg.hidden]),
             zd: taped(zeros(1)),
             c: taped(zeros(1)),
             zs: None,
@@ -331,15 +334,17 @@ impl Skid {
             let mask_t = dev.tensor_from_vec(mask.clone(), (m,));
 
             // 1. inference RNN and output layer.
-            let h = rnn_step(
+            let (h, hv) = rnn_step(
                 &xp,
                 &rows,
-                carry.h,
+                (carry.h, carry.hv),
                 carry.zd,
                 carry.c.retaped::<layers::Tape>(),
                 &rnn_w,
             );
-            let o = mlp(h.retaped::<layers::Tape>(), None, &self.out_layers(w), true);
+            let out_layers = self.out_layers(w);
+            let h_in = h.retaped::<layers::Tape>();
+            let o = mlp_on(h_in, hv.clone(), None, &out_layers, true);
             let mu = o
                 .retaped::<layers::Tape>()
                 .slice((0..m, 0..1))
@@ -435,6 +440,7 @@ impl Skid {
             );
             carry = Carry {
                 h,
+                hv,
                 zd,
                 c: b,
                 zs: Some(zs),

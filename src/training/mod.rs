@@ -137,7 +137,10 @@ fn without_rows<T: Clone>(rows: &[T], drop: &[usize]) -> Vec<T> {
         Some(&&d) if d == *i => drop.next().is_none(),
         _ => true,
     };
-    (0..rows.len()).filter(keep).map(|i| rows[i].clone()).collect()
+    (0..rows.len())
+        .filter(keep)
+        .map(|i| rows[i].clone())
+        .collect()
 }
 
 /// Training trajectories (spread over the training set) that score restarts.
