@@ -477,10 +477,16 @@ pub fn rnn_step(
 /// (M, L·D) intermediates and zeroed gradients (docs/performance.md, change 10).
 /// Forward and backward repeat those ops' arithmetic step by step, so values and
 /// gradients are the same to the bit (test `fused_vae_term_equals_the_dfdx_ops`).
-pub fn vae_log_lik(x_hat: T2, target: &C2, sigma: f64) -> Tensor<(usize,), f32, Cpu, Tape> {
+/// `target` holds τ̄'s values, shared with the encoder (change 20).
+pub fn vae_log_lik(
+    x_hat: T2,
+    target: Rc<Vec<f32>>,
+    sigma: f64,
+) -> Tensor<(usize,), f32, Cpu, Tape> {
     let (m, cols) = *x_hat.shape();
+    assert_eq!(target.len(), m * cols, "vae_log_lik: target values");
     let (x_hat, tape) = x_hat.split_tape();
-    let (xv, tv) = (values(&x_hat), values(target));
+    let (xv, tv) = (values(&x_hat), target);
     let c = (-0.5 / (sigma * sigma)) as f32;
     let ll: Vec<f32> = xv
         .chunks_exact(cols)
@@ -716,7 +722,7 @@ mod tests {
         let run = |fused: bool| {
             let xt = x.retaped::<Tape>();
             let ll = match fused {
-                true => vae_log_lik(xt.retaped(), &t, 0.37),
+                true => vae_log_lik(xt.retaped(), Rc::new(t.as_vec()), 0.37),
                 false => crate::objective::gaussian_log_lik(xt.retaped(), &t, 0.37),
             };
             let vals = ll.as_vec();

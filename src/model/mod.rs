@@ -372,8 +372,9 @@ impl Skid {
             let (av, bv) = (values(&a), values(&b));
 
             // 3. extract, detached: the library sees tau_bar as data (docs/model.md).
-            let tau_bar = self.extract(x, &rows, &av, &bv);
-            let tau_bar_t = dev.tensor_from_vec(tau_bar, (m, dims.sub * dims.dim));
+            // Its values go to the encoder and the VAE term as they are (change 20).
+            let tau_bar = std::rc::Rc::new(self.extract(x, &rows, &av, &bv));
+            let tau_bar_t = dev.tensor_from_vec(tau_bar.to_vec(), (m, dims.sub * dims.dim));
 
             // 4. skill library: encoder, conditioning, Gumbel-softmax, decoder.
             let prev = carry.zs.take();
@@ -385,7 +386,8 @@ impl Skid {
                 }
                 zs => zs,
             };
-            let logits = mlp(taped(tau_bar_t.clone()), read, &self.encoder(w), false);
+            let encoder = self.encoder(w);
+            let logits = mlp_on(taped(tau_bar_t), tau_bar.clone(), read, &encoder, false);
             let q = logits.retaped::<layers::Tape>().softmax::<Axis<1>>();
             if let Some(prev) = prev_zs {
                 let q_data = dev.tensor_from_vec(values(&q), (m, s));
@@ -405,11 +407,7 @@ impl Skid {
 
             let x_hat = self.decode(w, &zs);
             rec_vae = rec_vae
-                + vae_log_lik(
-                    x_hat.retaped::<layers::Tape>(),
-                    &tau_bar_t,
-                    priors.vae_sigma,
-                ) * mask_t;
+                + vae_log_lik(x_hat.retaped::<layers::Tape>(), tau_bar, priors.vae_sigma) * mask_t;
 
             // 5. insert into the canvas.
             // Window edges: the first starts before step 0, one clipped at 1 ends after T−1.
