@@ -124,7 +124,7 @@ pub unsafe fn product(
         return unsafe { avx(args) };
     }
     // SAFETY: the caller's guarantee on dst carries over.
-    unsafe { dispatch(args) }
+    unsafe { dispatch::<false>(args) }
 }
 
 /// The operands of one product.
@@ -144,37 +144,26 @@ struct Args<'a> {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx,fma")]
 unsafe fn avx(args: Args) {
-    // SAFETY: `rows` has the contract of `product`; AVX and FMA are present.
-    unsafe {
-        match args.n.div_ceil(LANES) {
-            1 => rows::<8, 1, true>(args),
-            2 => rows::<4, 2, true>(args),
-            3 => rows::<3, 3, true>(args),
-            4 => rows::<2, 4, true>(args),
-            5 => rows::<1, 5, true>(args),
-            6 => rows::<1, 6, true>(args),
-            7 => rows::<1, 7, true>(args),
-            8 => rows::<1, 8, true>(args),
-            _ => unreachable!("narrow product: at most {MAX_N} columns"),
-        }
-    }
+    // SAFETY: `dispatch` has the contract of `product`; AVX and FMA are present.
+    unsafe { dispatch::<true>(args) }
 }
 
 /// Rows per block, so that a block keeps 5 to 9 vectors of sums (independent
-/// chains of multiply-adds) in registers.
+/// chains of multiply-adds) in registers; AVX: in intrinsics (inlined into
+/// [`avx`], which enables them).
 #[inline(always)]
-unsafe fn dispatch(args: Args) {
-    // SAFETY: `rows` has the contract of `product`.
+unsafe fn dispatch<const AVX: bool>(args: Args) {
+    // SAFETY: `rows` has the contract of `product` (and AVX is present when AVX).
     unsafe {
         match args.n.div_ceil(LANES) {
-            1 => rows::<8, 1, false>(args),
-            2 => rows::<4, 2, false>(args),
-            3 => rows::<3, 3, false>(args),
-            4 => rows::<2, 4, false>(args),
-            5 => rows::<1, 5, false>(args),
-            6 => rows::<1, 6, false>(args),
-            7 => rows::<1, 7, false>(args),
-            8 => rows::<1, 8, false>(args),
+            1 => rows::<8, 1, AVX>(args),
+            2 => rows::<4, 2, AVX>(args),
+            3 => rows::<3, 3, AVX>(args),
+            4 => rows::<2, 4, AVX>(args),
+            5 => rows::<1, 5, AVX>(args),
+            6 => rows::<1, 6, AVX>(args),
+            7 => rows::<1, 7, AVX>(args),
+            8 => rows::<1, 8, AVX>(args),
             _ => unreachable!("narrow product: at most {MAX_N} columns"),
         }
     }
@@ -446,7 +435,7 @@ mod tests {
                 n,
             };
             // SAFETY: base holds m × n values.
-            unsafe { dispatch(args) };
+            unsafe { dispatch::<false>(args) };
             assert_eq!(base, want, "({m}, {k}, {n}) baseline build");
         }
     }
