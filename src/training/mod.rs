@@ -130,17 +130,12 @@ pub struct Setup {
     pub validation: Option<Inputs>,
 }
 
-/// `rows` without the entries at `drop` (sorted indices).
+/// `rows` without the entries at the indices `drop`.
 fn without_rows<T: Clone>(rows: &[T], drop: &[usize]) -> Vec<T> {
-    let mut drop = drop.iter().peekable();
-    let keep = |i: &usize| match drop.peek() {
-        Some(&&d) if d == *i => drop.next().is_none(),
-        _ => true,
-    };
-    (0..rows.len())
-        .filter(keep)
-        .map(|i| rows[i].clone())
-        .collect()
+    let mut keep = vec![true; rows.len()];
+    drop.iter().for_each(|&i| keep[i] = false);
+    let kept = rows.iter().zip(keep).filter(|(_, k)| *k);
+    kept.map(|(r, _)| r.clone()).collect()
 }
 
 /// Training trajectories (spread over the training set) that score restarts.
