@@ -79,9 +79,9 @@ unsafe fn gemm_raw(dst: *mut f32, acc: bool, a: View, b: View, (m, k, n): (usize
         let strides = (b.rs as usize, b.cs as usize);
         // SAFETY: the caller's guarantee on dst and on the operands' strides.
         unsafe {
-            match narrow::equals_gemm(m, k, n) {
-                true => narrow::product(dst, acc, a.p, b.p, strides, (m, k, n)),
-                false => narrow::gevv2(dst, acc, a.p, b.p, strides, (m, n)),
+            match k {
+                2 => narrow::gevv2(dst, acc, a.p, b.p, strides, (m, n)),
+                _ => narrow::product(dst, acc, a.p, b.p, strides, (m, k, n)),
             }
         }
         return;

@@ -11,7 +11,7 @@
 //! multiple of 8 columns.
 //!
 //! That is the order of gemm's own FMA microkernels where k fits one depth block
-//! (gemm 0.15.5 takes k ≤ 512 in one), so for the shapes of [`equals_gemm`] the
+//! (gemm 0.15.5 takes k ≤ 512 in one), so for k ≠ 2 and at least two rows the
 //! kernel gives gemm's bits on a CPU with FMA (test
 //! `narrow_products_equal_gemm_to_the_bit` in `fused`). gemm runs k ≤ 2 in
 //! `gevv`, with a separate multiply and add: for k = 1 that is the kernel's value
@@ -30,14 +30,6 @@ pub const MAX_N: usize = 8 * LANES;
 /// [`MAX_N`] columns and an inner size of at most 64.
 pub fn takes(k: usize, n: usize) -> bool {
     (1..=MAX_N).contains(&n) && (1..=64).contains(&k)
-}
-
-/// Whether [`product`] gives gemm's bits for an (m × k)·(k × n) product with a
-/// row-major `a`, on a CPU with FMA: a shape gemm runs in its FMA microkernel in
-/// one depth block, or in `gevv` with k = 1 (m ≥ 2; see the module comment). For
-/// k = 2 use [`gevv2`].
-pub fn equals_gemm(m: usize, k: usize, n: usize) -> bool {
-    m >= 2 && k != 2 && takes(k, n)
 }
 
 /// `dst = a · b` (or `+=` when `acc`) for an inner size of 2, as gemm 0.15.5's
