@@ -477,7 +477,9 @@ pub fn rnn_step(
 /// (M, L·D) intermediates and zeroed gradients (docs/performance.md, change 10).
 /// Forward and backward repeat those ops' arithmetic step by step, so values and
 /// gradients are the same to the bit (test `fused_vae_term_equals_the_dfdx_ops`).
-/// `target` holds τ̄'s values, shared with the encoder (change 20).
+/// `target` holds τ̄'s values, shared with the encoder (change 20). The forward
+/// loop now takes [`super::small::vae_term`] (this, the mask product and the
+/// accumulation in one op); this stays as the reference its test compares with.
 pub fn vae_log_lik(
     x_hat: T2,
     target: Rc<Vec<f32>>,

@@ -22,6 +22,7 @@ pub mod narrow;
 pub mod params;
 pub mod preprocess;
 pub mod slots;
+pub mod small;
 pub mod st;
 
 use dfdx::prelude::*;
@@ -30,8 +31,8 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::config::{ModelConfig, SkillSample};
-use crate::objective::{kl_normal, transition_log_lik};
-use fused::{mlp, mlp_on, rnn_step, vae_log_lik, Dense, RnnWeights};
+use crate::objective::transition_log_lik;
+use fused::{mlp, mlp_on, rnn_step, Dense, RnnWeights};
 use layers::{affine, values, C2, T2};
 pub use params::{AdamW, ParamStore};
 use st::{Dims, Edges};
@@ -307,10 +308,10 @@ impl Skid {
             c_val: vec![0.0; m],
         };
         let mut placed = Vec::with_capacity(self.cfg.n_max);
-        let taped1 = |t: Tensor<(usize,), f32, Cpu>| t.put_tape(layers::Tape::default());
-        let mut rec_vae = taped1(dev.zeros_like(&(m,)));
-        let mut kl_d = taped1(dev.zeros_like(&(m,)));
-        let mut q_sum = taped1(dev.zeros_like(&(s,)));
+        // Σ over iterations, each one op's output (None before the first).
+        let mut rec_vae: Option<T1> = None;
+        let mut kl_d: Option<T1> = None;
+        let mut q_sum: Option<T1> = None;
         let mut row_active = vec![0.0f32; m];
         let mut transition_ll: Option<T1> = None;
         // z_s^{n-1} the encoder does not read (`prior`): their tapes join the anchor.
@@ -331,7 +332,8 @@ impl Skid {
                 })
                 .collect();
             row_active.iter_mut().zip(&mask).for_each(|(r, v)| *r += v);
-            let mask_t = dev.tensor_from_vec(mask.clone(), (m,));
+            // The transition term's mask (prior modes only).
+            let mask_t = || dev.tensor_from_vec(mask.clone(), (m,));
 
             // 1. inference RNN and output layer.
             let (h, hv) = rnn_step(
@@ -345,31 +347,24 @@ impl Skid {
             let out_layers = self.out_layers(w);
             let h_in = h.retaped::<layers::Tape>();
             let o = mlp_on(h_in, hv.clone(), None, &out_layers, true);
-            let mu = o
-                .retaped::<layers::Tape>()
-                .slice((0..m, 0..1))
-                .realize::<(usize, usize)>();
-            let log_sigma = o.slice((0..m, 1..2)).realize::<(usize, usize)>();
 
-            // 2. duration z_d = sigmoid(zt), zt ~ N(mu, sigma^2) reparameterised.
-            let zt = match &mut sampling {
+            // 2. duration z_d = sigmoid(zt), zt ~ N(mu, sigma^2) reparameterised, its KL
+            // into KL_d, and the window [a, b] with b = min(a + z_d, 1); c_n = b. One op
+            // (docs/performance.md, change 13).
+            let eps = match &mut sampling {
                 Sampling::Train { rng, .. } | Sampling::Search { rng } => {
-                    let eps: Vec<f32> = (0..m).map(|_| StandardNormal.sample(rng)).collect();
-                    mu.retaped::<layers::Tape>()
-                        + log_sigma.retaped::<layers::Tape>().exp()
-                            * dev.tensor_from_vec(eps, (m, 1))
+                    Some((0..m).map(|_| StandardNormal.sample(rng)).collect())
                 }
-                Sampling::Eval => mu.retaped::<layers::Tape>(),
+                Sampling::Eval => None,
             };
-            let zd = zt.sigmoid();
-            let kl = kl_normal(mu, log_sigma, priors.mu_d, priors.sigma_d).reshape_like(&(m,));
-            kl_d = kl_d + kl * mask_t.clone();
-
-            // Window [a, b] with b = min(a + z_d, 1); c_n = b.
+            let prior = small::DurationPrior {
+                mu: priors.mu_d,
+                sigma: priors.sigma_d,
+            };
             let a = carry.c;
-            let sum = a.retaped::<layers::Tape>() + zd.retaped::<layers::Tape>();
-            let b = sum.minimum(dev.ones_like(&(m, 1)));
-            let (av, bv) = (values(&a), values(&b));
+            let dur = small::duration(o, &a, eps, &mask, kl_d.take(), prior);
+            kl_d = Some(dur.kl_d);
+            let (zd, b, av, bv) = (dur.zd, dur.b, dur.a_val, dur.b_val);
 
             // 3. extract, detached: the library sees tau_bar as data (docs/model.md).
             // Its values go to the encoder and the VAE term as they are (change 20).
@@ -388,26 +383,28 @@ impl Skid {
             };
             let encoder = self.encoder(w);
             let logits = mlp_on(taped(tau_bar_t), tau_bar.clone(), read, &encoder, false);
-            let q = logits.retaped::<layers::Tape>().softmax::<Axis<1>>();
+            let (q_acc, q) = small::posterior(&logits, &mask, q_sum.take());
+            q_sum = Some(q_acc);
             if let Some(prev) = prev_zs {
-                let q_data = dev.tensor_from_vec(values(&q), (m, s));
+                let q_data = dev.tensor_from_vec(q, (m, s));
                 let prior_logits =
                     taped(dev.tensor_from_vec(prev, (m, s))).matmul(w[l.cond].clone());
-                let ll = transition_log_lik(prior_logits, &q_data) * mask_t.clone();
+                let ll = transition_log_lik(prior_logits, &q_data) * mask_t();
                 transition_ll = Some(match transition_ll {
                     Some(sum) => sum + ll,
                     None => ll,
                 });
             }
-            let mask_s = mask_t
-                .clone()
-                .broadcast_like::<(usize, usize), Axis<1>>(&(m, s));
-            q_sum = q_sum + (q * mask_s).sum::<(usize,), Axis<0>>();
             let (zs, skills) = self.sample_skill(logits, &mut sampling, &dev);
 
             let x_hat = self.decode(w, &zs);
-            rec_vae = rec_vae
-                + vae_log_lik(x_hat.retaped::<layers::Tape>(), tau_bar, priors.vae_sigma) * mask_t;
+            rec_vae = Some(small::vae_term(
+                x_hat.retaped::<layers::Tape>(),
+                tau_bar,
+                priors.vae_sigma,
+                &mask,
+                rec_vae.take(),
+            ));
 
             // 5. insert into the canvas.
             // Window edges: the first starts before step 0, one clipped at 1 ends after T−1.
@@ -452,6 +449,8 @@ impl Skid {
             anchor = anchor + zs.sum() * 0.0;
         }
         let (rec_canvas, canvas) = st::canvas_log_lik(placed, x, &rows, priors.p_sigma, dims);
+        let none = "model.n_max is at least 1";
+        let (rec_vae, kl_d, q_sum) = (rec_vae.expect(none), kl_d.expect(none), q_sum.expect(none));
         Pass {
             rows: m,
             k,
@@ -501,20 +500,10 @@ impl Skid {
                 let g: Vec<f32> = (0..m * s)
                     .map(|_| -(-(rng.gen::<f32>().max(1e-20)).ln()).ln())
                     .collect();
-                let y = ((logits + dev.tensor_from_vec(g, (m, s))) * (1.0 / *temperature))
-                    .softmax::<Axis<1>>();
-                let y_val = values(&y);
-                let skills = argmax_rows(&y_val, s);
-                if self.cfg.skill_sample == SkillSample::StraightThrough {
-                    // y + (one-hot − y) as a constant: the one-hot forward, y's gradient back.
-                    let mut delta: Vec<f32> = y_val.iter().map(|v| -v).collect();
-                    skills
-                        .iter()
-                        .enumerate()
-                        .for_each(|(r, &j)| delta[r * s + j] += 1.0);
-                    return (y + dev.tensor_from_vec(delta, (m, s)), skills);
-                }
-                (y, skills)
+                // One op (docs/performance.md, change 13); with straight-through the
+                // forward value is y + (one-hot − y), the gradient y's.
+                let straight = self.cfg.skill_sample == SkillSample::StraightThrough;
+                small::gumbel_softmax(logits, &g, *temperature, straight)
             }
             Sampling::Eval | Sampling::Search { .. } => {
                 let skills = argmax_rows(&values(&logits), s);
