@@ -109,14 +109,41 @@ pub unsafe fn product(
         m,
         k,
         n,
+        ld: n,
     };
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: AVX and FMA are present; the caller's guarantee on dst carries over.
-        return unsafe { avx(args) };
+    for part in split(args) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: AVX and FMA are present; the caller's guarantee on dst carries over.
+            unsafe { avx(part) };
+            continue;
+        }
+        // SAFETY: the caller's guarantee on dst carries over.
+        unsafe { dispatch::<false>(part) }
     }
-    // SAFETY: the caller's guarantee on dst carries over.
-    unsafe { dispatch::<false>(args) }
+}
+
+/// Outputs wider than 4 vectors as two products, the first 32 columns and the
+/// rest: two rows of 4 vectors share each load of `b`'s row, where one row of
+/// 5 to 8 vectors needs a load per multiply-add. Each output keeps its sum
+/// (same terms, same order), so the split changes no bit.
+fn split(args: Args) -> impl Iterator<Item = Args> {
+    const FIRST: usize = 4 * LANES;
+    let (first, rest) = match args.n > FIRST {
+        true => (
+            Args { n: FIRST, ..args },
+            Some(Args {
+                // SAFETY (of the offset): column FIRST < n of every dst row.
+                dst: unsafe { args.dst.add(FIRST) },
+                b: &args.b[FIRST * args.bcs..],
+                n: args.n - FIRST,
+                ..args
+            }),
+        ),
+        false => (args, None),
+    };
+    std::iter::once(first).chain(rest)
 }
 
 /// The operands of one product.
@@ -130,7 +157,10 @@ struct Args<'a> {
     bcs: usize,
     m: usize,
     k: usize,
+    /// Columns of this product (of a chunk, see [`split`]).
     n: usize,
+    /// Row stride of dst (the whole product's width).
+    ld: usize,
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -250,7 +280,7 @@ unsafe fn block_avx<const R: usize, const NC: usize>(
             }
         }
         for (q, sq) in s.iter().enumerate() {
-            let d = args.dst.add((r + q) * n);
+            let d = args.dst.add((r + q) * args.ld);
             for (c, &v) in sq.iter().enumerate() {
                 let d = d.add(c * LANES);
                 if c + 1 < NC || tail == LANES {
@@ -299,7 +329,7 @@ unsafe fn block<const R: usize, const NC: usize>(args: Args, w: &[[[f32; LANES];
     }
     for (q, sq) in s.iter().enumerate() {
         // SAFETY: row r + q < m, columns < n: inside the caller's m × n dst.
-        let d = unsafe { args.dst.add((r + q) * n) };
+        let d = unsafe { args.dst.add((r + q) * args.ld) };
         for (j, &v) in sq.as_flattened()[..n].iter().enumerate() {
             // SAFETY: as above; read only when acc (dst initialised then).
             unsafe {
@@ -399,7 +429,13 @@ mod tests {
     /// also in the tail rows, and in the baseline (non-AVX) build of the kernel.
     #[test]
     fn narrow_product_sums_in_index_order_in_every_build() {
-        for &(m, k, n) in &[(9, 16, 2), (5, 15, 6), (3, 30, 30), (3, 13, 64)] {
+        for &(m, k, n) in &[
+            (9, 16, 2),
+            (5, 15, 6),
+            (3, 30, 30),
+            (3, 13, 64),
+            (7, 20, 50),
+        ] {
             let (a, b) = (values(m * k, 5), values(k * n, 6));
             let mut want = vec![0f32; m * n];
             for r in 0..m {
@@ -425,10 +461,23 @@ mod tests {
                 m,
                 k,
                 n,
+                ld: n,
             };
-            // SAFETY: base holds m × n values.
-            unsafe { dispatch::<false>(args) };
+            for part in split(args) {
+                // SAFETY: base holds m × n values.
+                unsafe { dispatch::<false>(part) };
+            }
             assert_eq!(base, want, "({m}, {k}, {n}) baseline build");
+            // And all vectors of a row in one block (no split): the same bits.
+            let mut whole = vec![0f32; m * n];
+            // SAFETY: whole holds m × n values.
+            unsafe {
+                dispatch::<false>(Args {
+                    dst: whole.as_mut_ptr(),
+                    ..args
+                })
+            };
+            assert_eq!(whole, want, "({m}, {k}, {n}) unsplit");
         }
     }
 }
