@@ -398,13 +398,14 @@ impl Skid {
             let (zs, skills) = self.sample_skill(logits, &mut sampling, &dev);
 
             let x_hat = self.decode(w, &zs);
-            rec_vae = Some(small::vae_term(
+            let (term, x_vals) = small::vae_term(
                 x_hat.retaped::<layers::Tape>(),
                 tau_bar,
                 priors.vae_sigma,
                 &mask,
                 rec_vae.take(),
-            ));
+            );
+            rec_vae = Some(term);
 
             // 5. insert into the canvas.
             // Window edges: the first starts before step 0, one clipped at 1 ends after T−1.
@@ -417,6 +418,7 @@ impl Skid {
                 .collect();
             placed.push(st::Placed {
                 x_hat,
+                x_vals: Some(x_vals),
                 a,
                 b: b.retaped::<layers::Tape>(),
                 edges,

@@ -383,12 +383,19 @@ pub fn gumbel_softmax(
 
 /// `acc + mask · (−½ Σ_j (x̂ − τ̄)² / σ²)` per row: [`super::fused::vae_log_lik`]
 /// with the mask product and the accumulation into `rec_vae` in the same op,
-/// the same arithmetic in the same order. `target` holds τ̄'s values.
-pub fn vae_term(x_hat: T2, target: Rc<Vec<f32>>, sigma: f64, mask: &[f32], acc: Option<T1>) -> T1 {
+/// the same arithmetic in the same order. `target` holds τ̄'s values. Returns
+/// the term and x̂'s values (for the canvas, which would copy them out again).
+pub fn vae_term(
+    x_hat: T2,
+    target: Rc<Vec<f32>>,
+    sigma: f64,
+    mask: &[f32],
+    acc: Option<T1>,
+) -> (T1, Rc<Vec<f32>>) {
     let (m, cols) = *x_hat.shape();
     assert_eq!(target.len(), m * cols, "vae_term: target values");
     let (x_hat, tape_x) = x_hat.split_tape();
-    let (xv, tv) = (values(&x_hat), target);
+    let (xv, tv) = (Rc::new(values(&x_hat)), target);
     let (accv, g_acc, tape_acc) = split_acc(acc, m);
     let mut tape = tape_x.merge(tape_acc);
     let c = (-0.5 / (sigma * sigma)) as f32;
@@ -405,7 +412,7 @@ pub fn vae_term(x_hat: T2, target: Rc<Vec<f32>>, sigma: f64, mask: &[f32], acc: 
         })
         .collect();
     let out = x_hat.device().tensor_from_vec(out, (m,));
-    let (gx, go, mask) = (x_hat.clone(), out.clone(), mask.to_vec());
+    let (gx, go, mask, x_vals) = (x_hat.clone(), out.clone(), mask.to_vec(), xv.clone());
     tape.add_backward_op(move |grads| {
         let g_out = take(grads, &go)?;
         if let Some(gacc) = &g_acc {
@@ -420,7 +427,7 @@ pub fn vae_term(x_hat: T2, target: Rc<Vec<f32>>, sigma: f64, mask: &[f32], acc: 
             let span = r * cols..(r + 1) * cols;
             for ((gi, &x), &t) in g_x[span.clone()]
                 .iter_mut()
-                .zip(&xv[span.clone()])
+                .zip(&x_vals[span.clone()])
                 .zip(&tv[span])
             {
                 let d = x - t;
@@ -429,7 +436,7 @@ pub fn vae_term(x_hat: T2, target: Rc<Vec<f32>>, sigma: f64, mask: &[f32], acc: 
         }
         Ok(())
     });
-    out.put_tape(tape)
+    (out.put_tape(tape), xv)
 }
 
 #[cfg(test)]

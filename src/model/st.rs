@@ -601,6 +601,8 @@ fn insert_backward_f32(args: BackwardArgs<f32>, g_x_hat: &mut [f32]) -> (f32, f3
 /// One segment of every row: decoded sub-trajectories and window bounds, taped.
 pub struct Placed<T> {
     pub x_hat: T2<T>,
+    /// x̂'s values where another op already has them (None: copied out of `x_hat`).
+    pub x_vals: Option<std::rc::Rc<Vec<f32>>>,
     pub a: T2<T>,
     pub b: T2<T>,
     pub edges: Vec<Edges>,
@@ -629,7 +631,7 @@ pub fn canvas_log_lik<T: Tape<f32, Cpu>>(
         let (b, tb) = seg.b.split_tape();
         tape = tape.merge(tx).merge(ta).merge(tb);
         saved.push((
-            values(&x),
+            seg.x_vals.unwrap_or_else(|| std::rc::Rc::new(values(&x))),
             values(&a),
             values(&b),
             x.ghost(),
@@ -981,6 +983,7 @@ mod tests {
         let segs = (0..2)
             .map(|n| Placed {
                 x_hat: x[n].retaped::<Tp>(),
+                x_vals: None,
                 a: ab[n].retaped::<Tp>(),
                 b: ab[n + 1].retaped::<Tp>(),
                 edges: edges[n].clone(),
@@ -1056,6 +1059,7 @@ mod tests {
         let segs = vec![
             Placed {
                 x_hat: x1.retaped::<Tp>(),
+                x_vals: None,
                 a: a1.retaped::<Tp>(),
                 b: b1.retaped::<Tp>(),
                 edges: e1.clone(),
@@ -1063,6 +1067,7 @@ mod tests {
             },
             Placed {
                 x_hat: x2.retaped::<Tp>(),
+                x_vals: None,
                 a: b1.retaped::<Tp>(),
                 b: b2.retaped::<Tp>(),
                 edges: e2.clone(),

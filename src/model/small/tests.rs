@@ -337,7 +337,8 @@ fn vae_term_matches_the_dfdx_graph() {
     let mk = mask(m);
     for with_acc in [false, true] {
         let acc_in = || with_acc.then(|| acc.retaped::<Tape>());
-        let y = vae_term(x.retaped(), Rc::new(values(&t)), 0.37, &mk, acc_in());
+        let (y, xv) = vae_term(x.retaped(), Rc::new(values(&t)), 0.37, &mk, acc_in());
+        assert_eq!(*xv, x.as_vec(), "x_hat's values");
         let mask_t = dev.tensor_from_vec(mk.clone(), (m,));
         let zeros = || dev.zeros_like(&(m,)).put_tape(Tape::default());
         let r = acc_in().unwrap_or_else(zeros)
@@ -363,7 +364,7 @@ fn vae_term_gradient_matches_finite_differences() {
             leaf2(&dev, x.to_vec(), (m, cols)),
             leaf1(&dev, acc.to_vec()),
         );
-        let y = vae_term(
+        let (y, _) = vae_term(
             x.retaped(),
             Rc::new(values(&t)),
             0.8,
