@@ -57,12 +57,38 @@ pub fn tanh(x: f32) -> f32 {
 
 /// [`elu`] over a slice, in place.
 pub fn elu_in_place(v: &mut [f32]) {
-    v.iter_mut().for_each(|x| *x = elu(*x));
+    wide(v, elu)
 }
 
 /// [`tanh`] over a slice, in place.
 pub fn tanh_in_place(v: &mut [f32]) {
-    v.iter_mut().for_each(|x| *x = tanh(*x));
+    wide(v, tanh)
+}
+
+/// `f` on every value, in AVX2 registers where the CPU has them
+/// (docs/performance.md, change 23): the loop is the same IEEE operations
+/// (no fused multiply-add: Rust never contracts), so eight lanes give each
+/// value the bits one lane gives it, and the baseline build (SSE2) is kept
+/// for CPUs without AVX2.
+#[inline(always)]
+fn wide(v: &mut [f32], f: impl Fn(f32) -> f32 + Copy) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: AVX2 is present.
+        return unsafe { map_avx2(v, f) };
+    }
+    map(v, f)
+}
+
+#[inline(always)]
+fn map(v: &mut [f32], f: impl Fn(f32) -> f32) {
+    v.iter_mut().for_each(|x| *x = f(*x));
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn map_avx2(v: &mut [f32], f: impl Fn(f32) -> f32) {
+    map(v, f)
 }
 
 #[cfg(test)]
@@ -109,6 +135,19 @@ mod tests {
             .map(|x| (ulps(tanh(x), f64::from(x).tanh()), x))
             .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
         assert!(worst.0 <= 2.0, "tanh: {} ulp at x = {}", worst.0, worst.1);
+    }
+
+    /// The slice versions (AVX2 where present) give each value the scalar bits.
+    #[test]
+    fn slice_versions_equal_the_scalar_functions_to_the_bit() {
+        let xs = grid(-30.0, 30.0);
+        let (mut e, mut t) = (xs.clone(), xs.clone());
+        elu_in_place(&mut e);
+        tanh_in_place(&mut t);
+        for ((&x, e), t) in xs.iter().zip(e).zip(t) {
+            assert_eq!(e.to_bits(), elu(x).to_bits(), "ELU at {x}");
+            assert_eq!(t.to_bits(), tanh(x).to_bits(), "tanh at {x}");
+        }
     }
 
     #[test]
