@@ -91,6 +91,28 @@ unsafe fn map_avx2(v: &mut [f32], f: impl Fn(f32) -> f32) {
     map(v, f)
 }
 
+/// Runs `body` compiled for AVX2 where the CPU has it (docs/performance.md,
+/// change 24): for element-wise loops with no reduction across values, the
+/// wider registers do the same IEEE operations on each value (Rust never
+/// contracts to fused multiply-adds), so the bits are those of the baseline
+/// build. `body` must be inlined here to be compiled for AVX2, hence
+/// `inline(always)` on the callers' helpers and closures small enough.
+#[inline(always)]
+pub fn avx2<R>(body: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: AVX2 is present.
+        return unsafe { run_avx2(body) };
+    }
+    body()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_avx2<R>(body: impl FnOnce() -> R) -> R {
+    body()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

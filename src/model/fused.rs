@@ -16,7 +16,7 @@ use std::rc::Rc;
 use dfdx::prelude::*;
 use dfdx::tensor::Tape as _;
 
-use super::fastmath::{elu_in_place, tanh_in_place};
+use super::fastmath::{avx2, elu_in_place, tanh_in_place};
 use super::layers::{values, Tape, C2, T2};
 use super::narrow;
 
@@ -169,21 +169,27 @@ impl<'a> Dense<'a> {
 
 /// `g *= elu'(.)` given the ELU output `y`: 1 for y > 0, y + 1 otherwise.
 fn elu_backward(g: &mut [f32], y: &[f32]) {
-    g.iter_mut()
-        .zip(y)
-        .for_each(|(g, &y)| *g *= if y > 0.0 { 1.0 } else { y + 1.0 });
+    avx2(|| {
+        g.iter_mut()
+            .zip(y)
+            .for_each(|(g, &y)| *g *= if y > 0.0 { 1.0 } else { y + 1.0 })
+    });
 }
 
 /// Adds the row vector `b` to every row of `dst`.
 fn add_rows(dst: &mut [f32], b: &[f32]) {
-    dst.chunks_exact_mut(b.len())
-        .for_each(|row| row.iter_mut().zip(b).for_each(|(d, &v)| *d += v));
+    avx2(|| {
+        dst.chunks_exact_mut(b.len())
+            .for_each(|row| row.iter_mut().zip(b).for_each(|(d, &v)| *d += v))
+    });
 }
 
-/// Adds the column sums of `g` (rows of `b.len()`) to `b`.
+/// Adds the column sums of `g` (rows of `b.len()`) to `b`, row after row.
 fn add_col_sums(b: &mut [f32], g: &[f32]) {
-    g.chunks_exact(b.len())
-        .for_each(|row| b.iter_mut().zip(row).for_each(|(d, &v)| *d += v));
+    avx2(|| {
+        g.chunks_exact(b.len())
+            .for_each(|row| b.iter_mut().zip(row).for_each(|(d, &v)| *d += v))
+    });
 }
 
 /// Takes the gradient of `t` out of `grads` (zeros if none reached it); `t` is an
@@ -199,7 +205,7 @@ fn add_grad(
     src: &[f32],
 ) -> Result<(), dfdx::tensor::CpuError> {
     let g = grads.get_or_alloc_mut(t)?;
-    g.iter_mut().zip(src).for_each(|(d, s)| *d += s);
+    avx2(|| g.iter_mut().zip(src).for_each(|(d, s)| *d += s));
     Ok(())
 }
 

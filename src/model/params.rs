@@ -8,6 +8,8 @@
 //! `WeightDecay::Decoupled` (Loshchilov & Hutter 2019), with state we can save.
 
 use rand::Rng;
+
+use super::fastmath::avx2;
 use serde::{Deserialize, Serialize};
 
 /// One parameter matrix (biases are `1 × n`).
@@ -64,9 +66,11 @@ impl ParamStore {
     /// `self = decay · self + (1 − decay) · current`.
     pub fn average_toward(&mut self, current: &ParamStore, decay: f32) {
         for (avg, cur) in self.params.iter_mut().zip(&current.params) {
-            for (a, &c) in avg.data.iter_mut().zip(&cur.data) {
-                *a = decay * *a + (1.0 - decay) * c;
-            }
+            avx2(|| {
+                for (a, &c) in avg.data.iter_mut().zip(&cur.data) {
+                    *a = decay * *a + (1.0 - decay) * c;
+                }
+            });
         }
     }
 
@@ -209,15 +213,20 @@ impl AdamW {
         let (lr, wd, eps) = (self.lr as f32, self.weight_decay as f32, self.eps as f32);
         let (b1, b2, c1, c2) = (b1 as f32, b2 as f32, c1 as f32, c2 as f32);
         for (i, p) in store.params.iter_mut().enumerate() {
-            let (m, v) = (&mut self.m[i], &mut self.v[i]);
-            for j in 0..p.data.len() {
-                let g = grads[i][j];
-                m[j] = b1 * m[j] + (1.0 - b1) * g;
-                v[j] = b2 * v[j] + (1.0 - b2) * g * g;
-                let m_hat = m[j] / c1;
-                let v_hat = v[j] / c2;
-                p.data[j] -= lr * (m_hat / (v_hat.sqrt() + eps) + wd * p.data[j]);
-            }
+            let (m, v, g) = (&mut self.m[i], &mut self.v[i], &grads[i]);
+            assert!(m.len() == p.data.len() && v.len() == p.data.len() && g.len() == p.data.len());
+            // Element-wise, so AVX2 gives the baseline build's bits (fastmath::avx2).
+            avx2(|| {
+                for (((p, m), v), &g) in
+                    p.data.iter_mut().zip(m.iter_mut()).zip(v.iter_mut()).zip(g)
+                {
+                    *m = b1 * *m + (1.0 - b1) * g;
+                    *v = b2 * *v + (1.0 - b2) * g * g;
+                    let m_hat = *m / c1;
+                    let v_hat = *v / c2;
+                    *p -= lr * (m_hat / (v_hat.sqrt() + eps) + wd * *p);
+                }
+            });
         }
     }
 }
