@@ -285,6 +285,15 @@ pub struct TrainConfig {
     /// "Reviving unused skills".
     #[serde(skip_serializing_if = "is_zero_share")]
     pub revive_redundant: f64,
+    /// At this iteration (0: never), the inference network (the RNN and its
+    /// output layers, `rnn.*` and `out.*`) is drawn afresh while the skill
+    /// library and the conditioning keep what they learned: does a
+    /// segmentation learned while the library was poor stay in a local
+    /// optimum once the library is good (issue 19, teaching)? Left out of the
+    /// serialised config while 0. Not in the paper: docs/model.md,
+    /// "Re-initialising the inference network".
+    #[serde(skip_serializing_if = "is_zero_iterations")]
+    pub reinit_inference: u64,
 }
 
 fn is_zero_share(v: &f64) -> bool {
@@ -414,6 +423,13 @@ fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
             "acts only at revival checks: set train.revive_every (or revive_unused with phases), or 0 (off)",
         ));
     }
+    if t.reinit_inference >= t.iterations {
+        return Err(bad(
+            "train.reinit_inference",
+            t.reinit_inference,
+            "is not before the end of train.iterations, so it never acts: give an earlier iteration, or 0 (off)",
+        ));
+    }
     if t.revive_every > t.iterations {
         return Err(bad(
             "train.revive_every",
@@ -524,6 +540,7 @@ impl Default for TrainConfig {
             revive_every: 0,
             revive_below: REVIVE_BELOW,
             revive_redundant: 0.0,
+            reinit_inference: 0,
         }
     }
 }
@@ -676,6 +693,9 @@ impl RunConfig {
         if t.revive_every > 0 {
             t.revive_every = scale(t.revive_every).max(1);
         }
+        if t.reinit_inference > 0 {
+            t.reinit_inference = scale(t.reinit_inference).max(1);
+        }
         t.iterations = iterations;
     }
 
@@ -699,6 +719,7 @@ impl RunConfig {
         v["train"]["revive_every"] = serde_json::json!(self.train.revive_every);
         v["train"]["revive_below"] = serde_json::json!(self.train.revive_below);
         v["train"]["revive_redundant"] = serde_json::json!(self.train.revive_redundant);
+        v["train"]["reinit_inference"] = serde_json::json!(self.train.reinit_inference);
         v["model"]["skill_sample"] =
             serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
         v["model"]["preprocess"] =

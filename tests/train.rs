@@ -599,6 +599,50 @@ fn revive_redundant_frees_the_cheapest_used_slot_and_the_run_repeats_exactly() {
     assert_same_outputs(&a, &b);
 }
 
+/// `train.reinit_inference` redraws the inference network once, at its
+/// iteration (logged), so the run parts from the one without; it still repeats
+/// exactly, and an iteration at or past the end is refused before training.
+#[test]
+fn reinit_inference_acts_once_and_the_run_repeats_exactly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tiny_config(tmp.path(), |c| c["train"]["reinit_inference"] = 16.into());
+    let (a, b, off) = (
+        tmp.path().join("a"),
+        tmp.path().join("b"),
+        tmp.path().join("off"),
+    );
+    let log = train_ok(&cfg, &a);
+    train_ok(&cfg, &b);
+    assert_eq!(
+        log.matches("inference network drawn afresh").count(),
+        1,
+        "{log}"
+    );
+    assert!(
+        log.contains("iteration 16: inference network drawn afresh (rnn.w_x"),
+        "{log}"
+    );
+    assert_same_outputs(&a, &b);
+    std::fs::create_dir_all(tmp.path().join("x")).unwrap();
+    let plain = tiny_config(&tmp.path().join("x"), |_| {});
+    train_ok(&plain, &off);
+    let params = |d: &Path| std::fs::read(d.join("params.safetensors")).unwrap();
+    assert_ne!(params(&a), params(&off));
+    let late = tiny_config(tmp.path(), |c| c["train"]["reinit_inference"] = 24.into());
+    let o = tmp.path().join("late");
+    assert_refused(
+        &[
+            "train",
+            "--config",
+            late.to_str().unwrap(),
+            "--out",
+            o.to_str().unwrap(),
+        ],
+        "train.reinit_inference",
+        &o,
+    );
+}
+
 /// curve.csv of a tiny run of `iterations` steps, evaluated after each, with
 /// `train.<key>: value`, trained in `root/<value>`.
 fn tiny_step_curve(root: &Path, iterations: u64, key: &str, value: &str) -> String {

@@ -10,6 +10,7 @@
 mod checkpoint;
 mod guard;
 pub(crate) mod outputs;
+pub mod reinit;
 pub mod revive;
 pub mod step;
 
@@ -575,6 +576,14 @@ fn run_until(
         if change.is_none() && revive::due(t.revive_every, state.iteration) {
             let revival = revive::revive_unused(setup, state, setup.phase, Some(state.iteration));
             state.revived.push(revival);
+        }
+        if t.reinit_inference > 0 && state.iteration == t.reinit_inference {
+            let names = reinit::reinit_inference(setup, state);
+            eprintln!(
+                "iteration {}: inference network drawn afresh ({})",
+                state.iteration,
+                names.join(", ")
+            );
         }
         if let Some(k) = change {
             let eval = setup.evaluate(state);
