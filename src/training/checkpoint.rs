@@ -98,11 +98,7 @@ mod tests {
 
     /// A tiny synthetic-1d config and its fresh state.
     fn tiny() -> (RunConfig, State) {
-        let mut j = serde_json::to_value(RunConfig::preset("synthetic-1d").unwrap()).unwrap();
-        j["data"]["source"]["train_per_count"] = 10.into();
-        j["data"]["source"]["test_per_count"] = 2.into();
-        j["train"]["batch"] = 4.into();
-        let cfg: RunConfig = serde_json::from_value(j).unwrap();
+        let cfg = crate::training::tiny_config();
         let (_, state) = Setup::new(&cfg).unwrap();
         (cfg, state)
     }

@@ -115,6 +115,16 @@ impl State {
     }
 }
 
+/// A tiny synthetic-1d config for unit tests of the training pieces.
+#[cfg(test)]
+pub(crate) fn tiny_config() -> RunConfig {
+    let mut j = serde_json::to_value(RunConfig::preset("synthetic-1d").unwrap()).unwrap();
+    j["data"]["source"]["train_per_count"] = 10.into();
+    j["data"]["source"]["test_per_count"] = 2.into();
+    j["train"]["batch"] = 4.into();
+    serde_json::from_value(j).unwrap()
+}
+
 /// The data and fixed pieces a run needs besides its [`State`].
 pub struct Setup {
     pub cfg: RunConfig,

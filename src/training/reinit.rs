@@ -47,16 +47,10 @@ pub fn reinit_inference(setup: &Setup, state: &mut State) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::RunConfig;
 
     /// A tiny synthetic-1d setup.
     fn tiny() -> (Setup, State) {
-        let mut j = serde_json::to_value(RunConfig::preset("synthetic-1d").unwrap()).unwrap();
-        j["data"]["source"]["train_per_count"] = 10.into();
-        j["data"]["source"]["test_per_count"] = 2.into();
-        j["train"]["batch"] = 4.into();
-        let cfg: RunConfig = serde_json::from_value(j).unwrap();
-        Setup::new(&cfg).unwrap()
+        Setup::new(&crate::training::tiny_config()).unwrap()
     }
 
     /// The inference network is exactly the RNN and its output layers: every
