@@ -294,6 +294,31 @@ pub struct TrainConfig {
     /// "Re-initialising the inference network".
     #[serde(skip_serializing_if = "is_zero_iterations")]
     pub reinit_inference: u64,
+    /// From iteration `from` on (0: never), the stop threshold t_eps is
+    /// `t_eps` instead of `model.t_eps`, in training and in every evaluation
+    /// after it (issue 19, teaching: the hard stop gives the segment count no
+    /// gradient; a threshold raised once the library has learned whole moves
+    /// lets a trajectory gain a segment across a narrower empty tail). Left
+    /// out of the serialised config while off. Not in the paper:
+    /// docs/model.md, "Raising t_eps late".
+    #[serde(skip_serializing_if = "TEpsLate::is_off")]
+    pub t_eps_late: TEpsLate,
+}
+
+/// `train.t_eps_late`: the stop threshold from one iteration on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TEpsLate {
+    /// The first iteration with the new threshold (0: off).
+    pub from: u64,
+    /// The threshold from then on, in (0, 1].
+    pub t_eps: f64,
+}
+
+impl TEpsLate {
+    fn is_off(&self) -> bool {
+        self.from == 0
+    }
 }
 
 fn is_zero_share(v: &f64) -> bool {
@@ -401,6 +426,34 @@ impl Restarts {
 
 /// Phases start at 0, in increasing order, before the end of training, each
 /// with at least one skill; restart candidates stay inside the first phase.
+/// What is wrong with `train.t_eps_late`, if anything.
+fn t_eps_late_error(t: &TrainConfig) -> Option<ConfigError> {
+    let late = t.t_eps_late;
+    if late.from == 0 {
+        return (late.t_eps != 0.0).then(|| {
+            bad(
+                "train.t_eps_late.from",
+                0,
+                "t_eps_late acts from this iteration: give one before train.iterations, or leave t_eps_late out",
+            )
+        });
+    }
+    if late.from >= t.iterations {
+        return Some(bad(
+            "train.t_eps_late.from",
+            late.from,
+            "is not before the end of train.iterations, so it never acts: give an earlier iteration",
+        ));
+    }
+    (!(late.t_eps > 0.0 && late.t_eps <= 1.0)).then(|| {
+        bad(
+            "train.t_eps_late.t_eps",
+            late.t_eps,
+            "t_eps must lie in (0, 1], e.g. 0.95",
+        )
+    })
+}
+
 fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
     if !(t.revive_below > 0.0 && t.revive_below < 1.0) {
         return Err(bad(
@@ -429,6 +482,9 @@ fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
             t.reinit_inference,
             "is not before the end of train.iterations, so it never acts: give an earlier iteration, or 0 (off)",
         ));
+    }
+    if let Some(e) = t_eps_late_error(t) {
+        return Err(e);
     }
     if t.revive_every > t.iterations {
         return Err(bad(
@@ -541,6 +597,7 @@ impl Default for TrainConfig {
             revive_below: REVIVE_BELOW,
             revive_redundant: 0.0,
             reinit_inference: 0,
+            t_eps_late: TEpsLate::default(),
         }
     }
 }
@@ -676,6 +733,17 @@ fn bad(field: &str, value: impl std::fmt::Display, fix: &str) -> ConfigError {
 }
 
 impl RunConfig {
+    /// The stop threshold t_eps in force once `iteration` iterations are
+    /// done: `model.t_eps`, or `train.t_eps_late.t_eps` from its iteration on.
+    pub fn t_eps_at(&self, iteration: u64) -> f64 {
+        let late = self.train.t_eps_late;
+        if late.from > 0 && iteration >= late.from {
+            late.t_eps
+        } else {
+            self.model.t_eps
+        }
+    }
+
     /// Train `iterations` iterations with every schedule shortened in proportion
     /// (Table I's schedules span the whole run), so a quick look is the same
     /// experiment compressed (`--iterations` of `skid run` and `skid train`).
@@ -695,6 +763,9 @@ impl RunConfig {
         }
         if t.reinit_inference > 0 {
             t.reinit_inference = scale(t.reinit_inference).max(1);
+        }
+        if t.t_eps_late.from > 0 {
+            t.t_eps_late.from = scale(t.t_eps_late.from).max(1);
         }
         t.iterations = iterations;
     }
@@ -720,6 +791,8 @@ impl RunConfig {
         v["train"]["revive_below"] = serde_json::json!(self.train.revive_below);
         v["train"]["revive_redundant"] = serde_json::json!(self.train.revive_redundant);
         v["train"]["reinit_inference"] = serde_json::json!(self.train.reinit_inference);
+        v["train"]["t_eps_late"] =
+            serde_json::to_value(self.train.t_eps_late).expect("TEpsLate serialises to JSON");
         v["model"]["skill_sample"] =
             serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
         v["model"]["preprocess"] =

@@ -643,6 +643,53 @@ fn reinit_inference_acts_once_and_the_run_repeats_exactly() {
     );
 }
 
+/// `train.t_eps_late` changes the stop threshold from its iteration on: with
+/// an evaluation after every step, the curve is the plain run's up to the
+/// evaluation before that iteration and differs from it there; the run
+/// repeats exactly, and a threshold outside (0, 1] is refused before training.
+#[test]
+fn t_eps_late_acts_from_its_iteration_and_the_run_repeats_exactly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |name: &str, late: Option<f64>| {
+        let dir = tmp.path().join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        let cfg = tiny_config(&dir, |c| {
+            c["train"]["eval_every"] = 1.into();
+            if let Some(t_eps) = late {
+                c["train"]["t_eps_late"] = serde_json::json!({"from": 12, "t_eps": t_eps});
+            }
+        });
+        (cfg, dir.join("out"))
+    };
+    let curve_rows = |out: &Path| -> Vec<String> {
+        let text = std::fs::read_to_string(out.join("curve.csv")).unwrap();
+        text.lines().skip(1).map(str::to_string).collect()
+    };
+    let (plain_cfg, plain) = run("plain", None);
+    let (late_cfg, late) = run("late", Some(0.2));
+    train_ok(&plain_cfg, &plain);
+    train_ok(&late_cfg, &late);
+    let (p, l) = (curve_rows(&plain), curve_rows(&late));
+    assert_eq!(p.len(), 24);
+    assert_eq!(p[..11], l[..11], "evaluations after iterations 1-11");
+    assert_ne!(p[11], l[11], "the evaluation after iteration 12");
+    let again = tmp.path().join("again");
+    train_ok(&late_cfg, &again);
+    assert_same_outputs(&late, &again);
+    let (bad_cfg, bad) = run("bad", Some(1.5));
+    assert_refused(
+        &[
+            "train",
+            "--config",
+            bad_cfg.to_str().unwrap(),
+            "--out",
+            bad.to_str().unwrap(),
+        ],
+        "train.t_eps_late.t_eps",
+        &bad,
+    );
+}
+
 /// curve.csv of a tiny run of `iterations` steps, evaluated after each, with
 /// `train.<key>: value`, trained in `root/<value>`.
 fn tiny_step_curve(root: &Path, iterations: u64, key: &str, value: &str) -> String {

@@ -106,6 +106,8 @@ impl TrainedRun {
                 path: params_path,
                 reason: format!("{e:#}"),
             })?;
+        // The threshold the model ended training with (`train.t_eps_late`).
+        model.cfg.t_eps = cfg.t_eps_at(cfg.train.iterations);
         let weights = model.tensors(&Cpu::default());
         Ok(Self {
             dir: dir.to_path_buf(),

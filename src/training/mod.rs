@@ -294,6 +294,7 @@ impl Setup {
 
     /// Scores the test model with the parameters in `state`.
     pub fn evaluate(&mut self, state: &State) -> evaluation::Evaluation {
+        self.model.cfg.t_eps = self.cfg.t_eps_at(state.iteration);
         self.model.store = state.test_params().clone();
         let w = self.model.tensors(&dfdx::prelude::Cpu::default());
         evaluation::evaluate(
@@ -578,6 +579,7 @@ fn run_until(
     let mut last_eval = None;
     while state.iteration < until {
         stop_if_interrupted(setup, state, opts, phase)?;
+        setup.model.cfg.t_eps = setup.cfg.t_eps_at(state.iteration);
         // Continuous learning: at a phase change, store the finished phase's
         // model and switch the training data.
         let change = setup
@@ -619,6 +621,8 @@ fn run_until(
         state.params = std::mem::take(&mut setup.model.store);
         state.batcher = batcher.state();
         state.iteration += 1;
+        // The evaluations after this step use the threshold of what follows it.
+        setup.model.cfg.t_eps = setup.cfg.t_eps_at(state.iteration);
         state.update_average(t.ema);
         state.window[0] += terms.train_ll;
         state.window[1] += terms.kl_d;
