@@ -46,7 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // (true count, predicted count) -> examples printed so far
     let mut shown: BTreeMap<(usize, usize), usize> = BTreeMap::new();
     let last_step = (run.data.steps - 1) as f32;
-    let t_eps = run.cfg.model.t_eps;
+    let t_eps = run.model.cfg.t_eps;
     // true count -> (last true boundary at or past t_eps, all)
     let mut late: BTreeMap<usize, (usize, usize)> = BTreeMap::new();
     let origins = match &run.cfg.data.source {

@@ -426,32 +426,33 @@ impl Restarts {
 
 /// Phases start at 0, in increasing order, before the end of training, each
 /// with at least one skill; restart candidates stay inside the first phase.
-/// What is wrong with `train.t_eps_late`, if anything.
-fn t_eps_late_error(t: &TrainConfig) -> Option<ConfigError> {
+/// `train.t_eps_late` acts before the end of the run, with a threshold in (0, 1].
+fn validate_t_eps_late(t: &TrainConfig) -> Result<(), ConfigError> {
     let late = t.t_eps_late;
-    if late.from == 0 {
-        return (late.t_eps != 0.0).then(|| {
-            bad(
-                "train.t_eps_late.from",
-                0,
-                "t_eps_late acts from this iteration: give one before train.iterations, or leave t_eps_late out",
-            )
-        });
-    }
-    if late.from >= t.iterations {
-        return Some(bad(
+    let (field, value, fix) = if late.from == 0 && late.t_eps != 0.0 {
+        (
             "train.t_eps_late.from",
-            late.from,
+            late.from.to_string(),
+            "t_eps_late acts from this iteration: give one before train.iterations, or leave t_eps_late out",
+        )
+    } else if late.from == 0 {
+        return Ok(());
+    } else if late.from >= t.iterations {
+        (
+            "train.t_eps_late.from",
+            late.from.to_string(),
             "is not before the end of train.iterations, so it never acts: give an earlier iteration",
-        ));
-    }
-    (!(late.t_eps > 0.0 && late.t_eps <= 1.0)).then(|| {
-        bad(
+        )
+    } else if !(late.t_eps > 0.0 && late.t_eps <= 1.0) {
+        (
             "train.t_eps_late.t_eps",
-            late.t_eps,
+            late.t_eps.to_string(),
             "t_eps must lie in (0, 1], e.g. 0.95",
         )
-    })
+    } else {
+        return Ok(());
+    };
+    Err(bad(field, value, fix))
 }
 
 fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
@@ -483,9 +484,7 @@ fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
             "is not before the end of train.iterations, so it never acts: give an earlier iteration, or 0 (off)",
         ));
     }
-    if let Some(e) = t_eps_late_error(t) {
-        return Err(e);
-    }
+    validate_t_eps_late(t)?;
     if t.revive_every > t.iterations {
         return Err(bad(
             "train.revive_every",
@@ -1088,6 +1087,29 @@ mod tests {
         let mut c = RunConfig::preset("synthetic-1d").unwrap();
         c.model.n_max = 0;
         assert_eq!(c.validate().unwrap_err().field, "model.n_max");
+    }
+
+    /// `train.t_eps_late`: off by default and then left out of the config;
+    /// each impossible setting named by its field; the threshold in force
+    /// switches at `from`, which `shorten` scales with the other schedules.
+    #[test]
+    fn t_eps_late_is_checked_and_switches_at_its_iteration() {
+        let base = RunConfig::preset("teaching-2d-standin").unwrap();
+        assert!(!serde_json::to_string(&base).unwrap().contains("t_eps_late"));
+        let late = |from, t_eps| {
+            let mut c = base.clone();
+            c.train.t_eps_late = TEpsLate { from, t_eps };
+            c
+        };
+        let field = |c: RunConfig| c.validate().unwrap_err().field;
+        assert_eq!(field(late(0, 0.95)), "train.t_eps_late.from");
+        assert_eq!(field(late(30_000, 0.95)), "train.t_eps_late.from");
+        assert_eq!(field(late(20_000, 0.0)), "train.t_eps_late.t_eps");
+        let mut c = late(20_000, 0.95);
+        c.validate().unwrap();
+        assert_eq!((c.t_eps_at(19_999), c.t_eps_at(20_000)), (0.85, 0.95));
+        c.shorten(300);
+        assert_eq!(c.train.t_eps_late.from, 200);
     }
 
     #[test]
