@@ -621,8 +621,6 @@ fn run_until(
         state.params = std::mem::take(&mut setup.model.store);
         state.batcher = batcher.state();
         state.iteration += 1;
-        // The evaluations after this step use the threshold of what follows it.
-        setup.model.cfg.t_eps = setup.cfg.t_eps_at(state.iteration);
         state.update_average(t.ema);
         state.window[0] += terms.train_ll;
         state.window[1] += terms.kl_d;
