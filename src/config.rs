@@ -424,37 +424,38 @@ impl Restarts {
     }
 }
 
-/// Phases start at 0, in increasing order, before the end of training, each
-/// with at least one skill; restart candidates stay inside the first phase.
 /// `train.t_eps_late` acts before the end of the run, with a threshold in (0, 1].
 fn validate_t_eps_late(t: &TrainConfig) -> Result<(), ConfigError> {
     let late = t.t_eps_late;
-    let (field, value, fix) = if late.from == 0 && late.t_eps != 0.0 {
-        (
+    if late.from == 0 && late.t_eps != 0.0 {
+        return Err(bad(
             "train.t_eps_late.from",
-            late.from.to_string(),
+            late.from,
             "t_eps_late acts from this iteration: give one before train.iterations, or leave t_eps_late out",
-        )
-    } else if late.from == 0 {
+        ));
+    }
+    if late.from == 0 {
         return Ok(());
-    } else if late.from >= t.iterations {
-        (
+    }
+    if late.from >= t.iterations {
+        return Err(bad(
             "train.t_eps_late.from",
-            late.from.to_string(),
+            late.from,
             "is not before the end of train.iterations, so it never acts: give an earlier iteration",
-        )
-    } else if !(late.t_eps > 0.0 && late.t_eps <= 1.0) {
-        (
+        ));
+    }
+    if !(late.t_eps > 0.0 && late.t_eps <= 1.0) {
+        return Err(bad(
             "train.t_eps_late.t_eps",
-            late.t_eps.to_string(),
+            late.t_eps,
             "t_eps must lie in (0, 1], e.g. 0.95",
-        )
-    } else {
-        return Ok(());
-    };
-    Err(bad(field, value, fix))
+        ));
+    }
+    Ok(())
 }
 
+/// Phases start at 0, in increasing order, before the end of training, each
+/// with at least one skill; restart candidates stay inside the first phase.
 fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
     if !(t.revive_below > 0.0 && t.revive_below < 1.0) {
         return Err(bad(
