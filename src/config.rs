@@ -79,6 +79,14 @@ pub struct ModelConfig {
     /// config while it is the paper's choice (`mean-velocity`), so job ids stay.
     #[serde(skip_serializing_if = "Preprocess::is_paper")]
     pub preprocess: Preprocess,
+    /// Soft stop (not the paper's): in training, iteration n's terms (canvas
+    /// insert, VAE term, KL_d) are weighted by `sigmoid((t_eps − c_{n−1}) / tau)`
+    /// with this tau instead of the 0/1 mask `c_{n−1} < t_eps`, so the number
+    /// of segments gets a gradient. 0 (the default, left out of the serialised
+    /// config): the paper's hard stop. Evaluation always stops hard.
+    /// docs/model.md, "Soft stop".
+    #[serde(skip_serializing_if = "is_zero")]
+    pub soft_stop: f64,
 }
 
 /// The preprocessing p(tau) of the inference RNN's input (paper Sec. II-A: "we
@@ -179,6 +187,7 @@ impl Default for ModelConfig {
             conditioning: Conditioning::Encoder,
             skill_sample: SkillSample::Relaxed,
             preprocess: Preprocess::MeanVelocity,
+            soft_stop: 0.0,
         }
     }
 }
@@ -797,6 +806,7 @@ impl RunConfig {
             serde_json::to_value(self.model.skill_sample).expect("SkillSample serialises to JSON");
         v["model"]["preprocess"] =
             serde_json::to_value(self.model.preprocess).expect("Preprocess serialises to JSON");
+        v["model"]["soft_stop"] = serde_json::json!(self.model.soft_stop);
         v["method"] = serde_json::to_value(self.method).expect("Method serialises to JSON");
         v["peers"] = serde_json::to_value(&self.peers).expect("PeersConfig serialises to JSON");
         v
@@ -891,6 +901,13 @@ impl RunConfig {
         }
         if !(m.t_eps > 0.0 && m.t_eps <= 1.0) {
             return Err(bad("model.t_eps", m.t_eps, "t_eps must lie in (0, 1]"));
+        }
+        if !(m.soft_stop.is_finite() && (0.0..=0.5).contains(&m.soft_stop)) {
+            return Err(bad(
+                "model.soft_stop",
+                m.soft_stop,
+                "the soft stop's width tau must lie in [0, 0.5] (a fraction of the trajectory, e.g. 0.02; 0 = the paper's hard stop)",
+            ));
         }
         if t.iterations == 0 {
             return Err(bad(
@@ -1111,6 +1128,25 @@ mod tests {
         assert_eq!((c.t_eps_at(19_999), c.t_eps_at(20_000)), (0.85, 0.95));
         c.shorten(300);
         assert_eq!(c.train.t_eps_late.from, 200);
+    }
+
+    #[test]
+    fn the_soft_stop_is_checked_and_left_out_of_the_job_id_when_off() {
+        let base = RunConfig::preset("teaching-2d-standin").unwrap();
+        assert!(!serde_json::to_string(&base).unwrap().contains("soft_stop"));
+        let soft = |tau| {
+            let mut c = base.clone();
+            c.model.soft_stop = tau;
+            c
+        };
+        for tau in [-0.01, 0.6, f64::NAN] {
+            assert_eq!(soft(tau).validate().unwrap_err().field, "model.soft_stop");
+        }
+        let on = soft(0.02);
+        on.validate().unwrap();
+        assert!(serde_json::to_string(&on)
+            .unwrap()
+            .contains("\"soft_stop\":0.02"));
     }
 
     #[test]

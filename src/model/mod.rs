@@ -132,6 +132,28 @@ pub struct Segment {
     pub skill: usize,
 }
 
+/// The soft stop's weight of an iteration, `sigmoid((t_eps − c_{n−1}) / tau)` per row,
+/// (M,), taped to `c` (M, 1): the hard mask `c_{n−1} < t_eps` as tau → 0
+/// (docs/model.md, "Soft stop").
+fn soft_weight(c: T2, t_eps: f64, tau: f64) -> T1 {
+    let m = c.shape().0;
+    let inv = (1.0 / tau) as f32;
+    let shift = (t_eps / tau) as f32;
+    (c.reshape_like(&(m,)) * -inv + shift).sigmoid()
+}
+
+/// `acc + term`, with the soft stop `acc + w() · term`; `acc` None at n = 1.
+fn soft_sum(acc: Option<T1>, term: T1, w: Option<&impl Fn() -> T1>) -> T1 {
+    let term = match w {
+        Some(w) => term * w(),
+        None => term,
+    };
+    match acc {
+        Some(acc) => acc + term,
+        None => term,
+    }
+}
+
 /// Per-row state carried from one iteration to the next.
 struct Carry {
     h: T2,
@@ -319,7 +341,17 @@ impl Skid {
         let mode = self.cfg.conditioning;
         let mut segments = Vec::with_capacity(self.cfg.n_max);
 
+        let soft_tau = match sampling {
+            Sampling::Train { .. } if self.cfg.soft_stop > 0.0 => Some(self.cfg.soft_stop),
+            _ => None,
+        };
         for n in 0..self.cfg.n_max {
+            // Soft stop (training only, n ≥ 2): this iteration's weight, taped to c_{n−1}.
+            // A fresh graph per use, so no taped tensor is cloned.
+            let soft = soft_tau.filter(|_| n > 0).map(|tau| {
+                let c = &carry.c;
+                move || soft_weight(c.retaped::<layers::Tape>(), self.cfg.t_eps, tau)
+            });
             let mask: Vec<f32> = carry
                 .c_val
                 .iter()
@@ -331,7 +363,16 @@ impl Skid {
                     }
                 })
                 .collect();
-            row_active.iter_mut().zip(&mask).for_each(|(r, v)| *r += v);
+            // The weights the ops apply: the hard mask, or with the soft stop 1
+            // (its weight is applied below) and its values for the batch prior.
+            let (op_mask, weight) = match &soft {
+                Some(w) => (vec![1.0; m], values(&w())),
+                None => (mask.clone(), mask.clone()),
+            };
+            row_active
+                .iter_mut()
+                .zip(&weight)
+                .for_each(|(r, v)| *r += v);
             // The transition term's mask (prior modes only).
             let mask_t = || dev.tensor_from_vec(mask.clone(), (m,));
 
@@ -361,9 +402,12 @@ impl Skid {
                 mu: priors.mu_d,
                 sigma: priors.sigma_d,
             };
-            let a = carry.c;
-            let dur = small::duration(o, &a, eps, &mask, kl_d.take(), prior);
-            kl_d = Some(dur.kl_d);
+            let (kl_acc, rec_acc) = match soft {
+                Some(_) => (None, None),
+                None => (kl_d.take(), rec_vae.take()),
+            };
+            let dur = small::duration(o, &carry.c, eps, &op_mask, kl_acc, prior);
+            kl_d = Some(soft_sum(kl_d.take(), dur.kl_d, soft.as_ref()));
             let (zd, b, av, bv) = (dur.zd, dur.b, dur.a_val, dur.b_val);
 
             // 3. extract, detached: the library sees tau_bar as data (docs/model.md).
@@ -383,7 +427,7 @@ impl Skid {
             };
             let encoder = self.encoder(w);
             let logits = mlp_on(taped(tau_bar_t), tau_bar.clone(), read, &encoder, false);
-            let (q_acc, q) = small::posterior(&logits, &mask, q_sum.take());
+            let (q_acc, q) = small::posterior(&logits, &weight, q_sum.take());
             q_sum = Some(q_acc);
             if let Some(prev) = prev_zs {
                 let q_data = dev.tensor_from_vec(q, (m, s));
@@ -402,10 +446,19 @@ impl Skid {
                 x_hat.retaped::<layers::Tape>(),
                 tau_bar,
                 priors.vae_sigma,
-                &mask,
-                rec_vae.take(),
+                &op_mask,
+                rec_acc,
             );
-            rec_vae = Some(term);
+            rec_vae = Some(soft_sum(rec_vae.take(), term, soft.as_ref()));
+            // With the soft stop the canvas receives w_n · x̂ (the insert is linear in x̂).
+            let (x_hat, x_vals) = match &soft {
+                Some(w) => {
+                    let shape = *x_hat.shape();
+                    let wb = w().broadcast_like::<(usize, usize), Axis<1>>(&shape);
+                    (x_hat * wb, None)
+                }
+                None => (x_hat, Some(x_vals)),
+            };
 
             // 5. insert into the canvas.
             // Window edges: the first starts before step 0, one clipped at 1 ends after T−1.
@@ -418,11 +471,11 @@ impl Skid {
                 .collect();
             placed.push(st::Placed {
                 x_hat,
-                x_vals: Some(x_vals),
-                a,
+                x_vals,
+                a: carry.c,
                 b: b.retaped::<layers::Tape>(),
                 edges,
-                scale: mask.clone(),
+                scale: op_mask,
             });
 
             segments.push(

@@ -225,3 +225,55 @@ fn identity_preprocessing_feeds_every_dimension_to_the_rnn() {
     let rows_reached = g.chunks(8).filter(|r| r.iter().any(|&v| v != 0.0)).count();
     assert_eq!(rows_reached, STEPS * dim, "rows of W_x with a gradient");
 }
+
+/// The soft stop (`model.soft_stop`, docs/model.md, "Soft stop"): the loss's
+/// gradient along the duration head's mu bias and the RNN's c input, which move
+/// every c_{n−1} and so every soft weight, matches central differences of the
+/// same pass (same noise). Without the weight's path into c_{n−1} it would not.
+/// The trajectory is constant, so the window the library reads as data (a
+/// stop-gradient copy, docs/model.md) does not move with c; p(tau) is random.
+#[test]
+fn the_soft_stop_gradient_reaches_c_and_matches_finite_differences() {
+    let skid = small_model(1, |c| {
+        c.soft_stop = 0.1;
+        c.t_eps = 0.5;
+    });
+    let dev = Cpu::default();
+    let mut rng = Pcg64::seed_from_u64(5);
+    let x = vec![0.3f32; BATCH * STEPS];
+    let p: Vec<f32> = (0..BATCH * STEPS)
+        .map(|_| rng.gen_range(-1.0..1.0))
+        .collect();
+    // The loss the weights enter: canvas, VAE term and KL_d (q_sum's weights are values).
+    let loss = |skid: &Skid| {
+        let w = skid.tensors(&dev);
+        let pass = train_pass(skid, &w, (&x, &p), &mut Pcg64::seed_from_u64(9));
+        let weights: Vec<f32> = pass.row_active.clone();
+        let l = pass.rec_canvas.sum() * 1e-3 + pass.rec_vae.sum() * 1e-3 - pass.kl_d.sum();
+        (l + pass.q_sum.sum() * 0.0 + pass.anchor, w, weights)
+    };
+    let (l, w, active) = loss(&skid);
+    // Some rows end partly active: a weight strictly between 0 and 1 is summed in.
+    assert!(
+        active.iter().any(|a| a.fract() > 0.01 && a.fract() < 0.99),
+        "{active:?}"
+    );
+    let mut grads = l.backward();
+    let (out2_b, rnn_c) = (skid.layout.out2.b, skid.layout.rnn_c);
+    for (param, index) in [(out2_b, 0), (rnn_c, 0), (rnn_c, 3)] {
+        let analytic = grads.get_or_alloc_mut(&w[param]).unwrap()[index] as f64;
+        let h = 2e-3f32;
+        let at = |delta: f32| {
+            let mut moved = skid.clone();
+            moved.store.params[param].data[index] += delta;
+            loss(&moved).0.as_vec()[0] as f64
+        };
+        let numeric = (at(h) - at(-h)) / (2.0 * h as f64);
+        let tol = 0.03 * (1.0 + numeric.abs());
+        let name = &skid.store.params[param].name;
+        assert!(
+            (analytic - numeric).abs() < tol,
+            "{name}[{index}]: analytic {analytic} vs numeric {numeric}"
+        );
+    }
+}
