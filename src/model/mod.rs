@@ -364,7 +364,8 @@ impl Skid {
                 })
                 .collect();
             // The weights the ops apply: the hard mask, or with the soft stop 1
-            // (its weight is applied below) and its values for the batch prior.
+            // (the taped weight is applied below) and its values for the VAE term
+            // and the batch prior.
             let (op_mask, weight) = match &soft {
                 Some(w) => (vec![1.0; m], values(&w())),
                 None => (mask.clone(), mask.clone()),
@@ -402,9 +403,9 @@ impl Skid {
                 mu: priors.mu_d,
                 sigma: priors.sigma_d,
             };
-            let (kl_acc, rec_acc) = match soft {
-                Some(_) => (None, None),
-                None => (kl_d.take(), rec_vae.take()),
+            let kl_acc = match soft {
+                Some(_) => None,
+                None => kl_d.take(),
             };
             let dur = small::duration(o, &carry.c, eps, &op_mask, kl_acc, prior);
             kl_d = Some(soft_sum(kl_d.take(), dur.kl_d, soft.as_ref()));
@@ -442,14 +443,16 @@ impl Skid {
             let (zs, skills) = self.sample_skill(logits, &mut sampling, &dev);
 
             let x_hat = self.decode(w, &zs);
+            // The soft weight enters the VAE term as a value: the library's term
+            // reaches no duration, as with the detached window (docs/model.md, "Soft stop").
             let (term, x_vals) = small::vae_term(
                 x_hat.retaped::<layers::Tape>(),
                 tau_bar,
                 priors.vae_sigma,
-                &op_mask,
-                rec_acc,
+                &weight,
+                rec_vae.take(),
             );
-            rec_vae = Some(soft_sum(rec_vae.take(), term, soft.as_ref()));
+            rec_vae = Some(term);
             // With the soft stop the canvas receives w_n · x̂ (the insert is linear in x̂).
             let (x_hat, x_vals) = match &soft {
                 Some(w) => {

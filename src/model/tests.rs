@@ -244,13 +244,18 @@ fn the_soft_stop_gradient_reaches_c_and_matches_finite_differences() {
     let p: Vec<f32> = (0..BATCH * STEPS)
         .map(|_| rng.gen_range(-1.0..1.0))
         .collect();
-    // The loss the weights enter: canvas, VAE term and KL_d (q_sum's weights are values).
+    // The terms the taped weight enters: canvas and KL_d (the VAE term's and
+    // q_sum's weights are values).
     let loss = |skid: &Skid| {
         let w = skid.tensors(&dev);
         let pass = train_pass(skid, &w, (&x, &p), &mut Pcg64::seed_from_u64(9));
         let weights: Vec<f32> = pass.row_active.clone();
-        let l = pass.rec_canvas.sum() * 1e-3 + pass.rec_vae.sum() * 1e-3 - pass.kl_d.sum();
-        (l + pass.q_sum.sum() * 0.0 + pass.anchor, w, weights)
+        let l = pass.rec_canvas.sum() * 1e-3 - pass.kl_d.sum();
+        (
+            l + pass.rec_vae.sum() * 0.0 + pass.q_sum.sum() * 0.0 + pass.anchor,
+            w,
+            weights,
+        )
     };
     let (l, w, active) = loss(&skid);
     // Some rows end partly active: a weight strictly between 0 and 1 is summed in.
