@@ -312,6 +312,13 @@ pub struct TrainConfig {
     /// docs/model.md, "Raising t_eps late".
     #[serde(skip_serializing_if = "TEpsLate::is_off")]
     pub t_eps_late: TEpsLate,
+    /// A prior on the segment count, p(N) ∝ exp(−lambda N): lambda nats per
+    /// expected segment beyond the first (the soft stop's weights summed),
+    /// added to the loss. Needs `model.soft_stop` (with the hard stop the count
+    /// has no gradient). 0 (the default, left out of the serialised config):
+    /// none, as in the paper. docs/model.md, "Soft stop".
+    #[serde(skip_serializing_if = "is_zero")]
+    pub segment_cost: f64,
 }
 
 /// `train.t_eps_late`: the stop threshold from one iteration on.
@@ -607,6 +614,7 @@ impl Default for TrainConfig {
             revive_redundant: 0.0,
             reinit_inference: 0,
             t_eps_late: TEpsLate::default(),
+            segment_cost: 0.0,
         }
     }
 }
@@ -807,6 +815,7 @@ impl RunConfig {
         v["model"]["preprocess"] =
             serde_json::to_value(self.model.preprocess).expect("Preprocess serialises to JSON");
         v["model"]["soft_stop"] = serde_json::json!(self.model.soft_stop);
+        v["train"]["segment_cost"] = serde_json::json!(self.train.segment_cost);
         v["method"] = serde_json::to_value(self.method).expect("Method serialises to JSON");
         v["peers"] = serde_json::to_value(&self.peers).expect("PeersConfig serialises to JSON");
         v
@@ -907,6 +916,20 @@ impl RunConfig {
                 "model.soft_stop",
                 m.soft_stop,
                 "the soft stop's width tau must lie in [0, 0.5] (a fraction of the trajectory, e.g. 0.02; 0 = the paper's hard stop)",
+            ));
+        }
+        if !(t.segment_cost.is_finite() && t.segment_cost >= 0.0) {
+            return Err(bad(
+                "train.segment_cost",
+                t.segment_cost,
+                "must be a finite number >= 0 (nats per segment; 0 = none)",
+            ));
+        }
+        if t.segment_cost > 0.0 && m.soft_stop == 0.0 {
+            return Err(bad(
+                "train.segment_cost",
+                t.segment_cost,
+                "a cost per segment needs the soft stop (model.soft_stop > 0, e.g. 0.05): with the hard stop the count has no gradient",
             ));
         }
         if t.iterations == 0 {
@@ -1147,6 +1170,13 @@ mod tests {
         assert!(serde_json::to_string(&on)
             .unwrap()
             .contains("\"soft_stop\":0.02"));
+        let mut cost = base.clone();
+        cost.train.segment_cost = 100.0;
+        assert_eq!(cost.validate().unwrap_err().field, "train.segment_cost");
+        cost.model.soft_stop = 0.05;
+        cost.validate().unwrap();
+        cost.train.segment_cost = -1.0;
+        assert_eq!(cost.validate().unwrap_err().field, "train.segment_cost");
     }
 
     #[test]

@@ -113,6 +113,10 @@ pub struct Pass {
     pub transition_ll: Option<T1>,
     /// Per iteration n and row r: window bounds (a, b) as fractions, whether active, the skill used.
     pub segments: Vec<Vec<Segment>>,
+    /// With the soft stop only: Σ over iterations n ≥ 2 of the weight w_n, the
+    /// expected number of segments beyond the first, (M,), taped to the c's
+    /// (`train.segment_cost`; docs/model.md, "Soft stop").
+    pub soft_segments: Option<T1>,
     /// Zero-valued scalar that carries the tapes of branches that reach no term.
     pub anchor: Tensor<(), f32, Cpu, layers::Tape>,
 }
@@ -335,6 +339,7 @@ impl Skid {
         let mut kl_d: Option<T1> = None;
         let mut q_sum: Option<T1> = None;
         let mut row_active = vec![0.0f32; m];
+        let mut soft_segments: Option<T1> = None;
         let mut transition_ll: Option<T1> = None;
         // z_s^{n-1} the encoder does not read (`prior`): their tapes join the anchor.
         let mut unread = Vec::new();
@@ -409,6 +414,12 @@ impl Skid {
             };
             let dur = small::duration(o, &carry.c, eps, &op_mask, kl_acc, prior);
             kl_d = Some(soft_sum(kl_d.take(), dur.kl_d, soft.as_ref()));
+            if let Some(w) = &soft {
+                soft_segments = Some(match soft_segments.take() {
+                    Some(sum) => sum + w(),
+                    None => w(),
+                });
+            }
             let (zd, b, av, bv) = (dur.zd, dur.b, dur.a_val, dur.b_val);
 
             // 3. extract, detached: the library sees tau_bar as data (docs/model.md).
@@ -520,6 +531,7 @@ impl Skid {
             row_active,
             transition_ll,
             segments,
+            soft_segments,
             anchor,
         }
     }

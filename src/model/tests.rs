@@ -227,6 +227,7 @@ fn identity_preprocessing_feeds_every_dimension_to_the_rnn() {
 }
 
 /// The soft stop (`model.soft_stop`, docs/model.md, "Soft stop"): the loss's
+/// (canvas, KL_d and the expected count that `train.segment_cost` prices)
 /// gradient along the duration head's mu bias and the RNN's c input, which move
 /// every c_{n−1} and so every soft weight, matches central differences of the
 /// same pass (same noise). Without the weight's path into c_{n−1} it would not.
@@ -250,7 +251,12 @@ fn the_soft_stop_gradient_reaches_c_and_matches_finite_differences() {
         let w = skid.tensors(&dev);
         let pass = train_pass(skid, &w, (&x, &p), &mut Pcg64::seed_from_u64(9));
         let weights: Vec<f32> = pass.row_active.clone();
-        let l = pass.rec_canvas.sum() * 1e-3 - pass.kl_d.sum();
+        let n_soft = pass.soft_segments.expect("the soft stop sums its weights");
+        // Σ_{n≥2} w_n: each row's active count less its first iteration.
+        for (n, active) in n_soft.as_vec().iter().zip(&weights) {
+            assert!((n - (active - 1.0)).abs() < 1e-5, "{n} vs {active}");
+        }
+        let l = pass.rec_canvas.sum() * 1e-3 - pass.kl_d.sum() + n_soft.sum();
         (
             l + pass.rec_vae.sum() * 0.0 + pass.q_sum.sum() * 0.0 + pass.anchor,
             w,

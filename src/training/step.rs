@@ -67,6 +67,10 @@ pub fn train_step(setup: &mut Setup, state: &mut State, idx: &[usize], dev: &Cpu
         + capacity(kl_d, c_d, t.gamma_d)
         + capacity(kl_s, c_s, t.gamma_s)
         + pass.anchor;
+    if let Some(n_soft) = pass.soft_segments.filter(|_| t.segment_cost > 0.0) {
+        // The count prior p(N) ∝ exp(−lambda N) on the soft stop's expected count.
+        loss = loss + n_soft.mean() * t.segment_cost as f32;
+    }
     if let Some(ll) = pass.transition_ll {
         // Maximum likelihood of the learned conditional prior (docs/model.md).
         loss = loss - ll.mean();
