@@ -1,0 +1,23 @@
+# Issue 19: experiments/teaching-2d-standin-paper-split-iwae-canvas-revive-redundant-soft-stop-05-cost-300.yaml
+# with the Gumbel temperature ending at 1.0 instead of Table I's 0.5 (a cosine
+# from 2 over 30k). Why: -cost-300 seed 0 counted 0.87-0.93 of the test
+# demonstrations right from iteration 7,000 to 20,000, while the temperature
+# was 1.8-0.9, and lost it (0.51 at the end) as it fell below about 0.85: the
+# single moves gained a cut. Not in the paper. 5 runs.
+description: 2-D teaching stand-in, test set from the training demonstrations, IWAE over the canvas term, unused and redundant slots revived, soft stop tau 0.05 a cost of 300 nats per segment and the Gumbel temperature 2 -> 1 (not the paper's), 5 runs (issue 19).
+dataset: teaching-2d-standin
+seeds: 5
+eval_every: 500
+data:
+  source:
+    test_demonstrations: 0
+model:
+  soft_stop: 0.05
+train:
+  ema: 0.998
+  restarts: {candidates: 5, iterations: 1000}
+  iwae: canvas
+  revive_every: 1000
+  revive_redundant: 0.1
+  segment_cost: 300
+  temperature: {start: 2.0, end: 1.0, iterations: 30000}
