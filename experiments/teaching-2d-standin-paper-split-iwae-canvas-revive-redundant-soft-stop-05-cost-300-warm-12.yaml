@@ -5,7 +5,7 @@
 # was 1.75-1.0, and each lost it within 1,000 iterations as it fell through
 # 0.98, 0.95 and 0.81 (seed 0: the single moves gained a cut). 1.2 stays
 # above all three. Not in the paper. 5 runs.
-description: 2-D teaching stand-in, test set from the training demonstrations, IWAE over the canvas term, unused and redundant slots revived, soft stop tau 0.05 a cost of 300 nats per segment and the Gumbel temperature 2 -> 1.2 (not the paper's), 5 runs (issue 19).
+description: 2-D teaching stand-in, test set from the training demonstrations, IWAE over the canvas term, unused and redundant slots revived, soft stop tau 0.05, a cost of 300 nats per segment and the Gumbel temperature 2 -> 1.2 (not the paper's), 5 runs (issue 19).
 dataset: teaching-2d-standin
 seeds: 5
 eval_every: 500
