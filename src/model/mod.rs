@@ -146,12 +146,8 @@ fn soft_weight(c: T2, t_eps: f64, tau: f64) -> T1 {
     (c.reshape_like(&(m,)) * -inv + shift).sigmoid()
 }
 
-/// `acc + term`, with the soft stop `acc + w() · term`; `acc` None at n = 1.
-fn soft_sum(acc: Option<T1>, term: T1, w: Option<&impl Fn() -> T1>) -> T1 {
-    let term = match w {
-        Some(w) => term * w(),
-        None => term,
-    };
+/// `acc + term`, or `term` where nothing was summed yet.
+fn sum_into(acc: Option<T1>, term: T1) -> T1 {
     match acc {
         Some(acc) => acc + term,
         None => term,
@@ -413,13 +409,14 @@ impl Skid {
                 None => kl_d.take(),
             };
             let dur = small::duration(o, &carry.c, eps, &op_mask, kl_acc, prior);
-            kl_d = Some(soft_sum(kl_d.take(), dur.kl_d, soft.as_ref()));
-            if let Some(w) = &soft {
-                soft_segments = Some(match soft_segments.take() {
-                    Some(sum) => sum + w(),
-                    None => w(),
-                });
-            }
+            kl_d = Some(match &soft {
+                Some(w) => {
+                    let kl = sum_into(kl_d.take(), dur.kl_d * w());
+                    soft_segments = Some(sum_into(soft_segments.take(), w()));
+                    kl
+                }
+                None => dur.kl_d,
+            });
             let (zd, b, av, bv) = (dur.zd, dur.b, dur.a_val, dur.b_val);
 
             // 3. extract, detached: the library sees tau_bar as data (docs/model.md).
