@@ -319,6 +319,41 @@ pub struct TrainConfig {
     /// none, as in the paper. docs/model.md, "Soft stop".
     #[serde(skip_serializing_if = "is_zero")]
     pub segment_cost: f64,
+    /// The soft stop's tau narrowed to 0 in training: `model.soft_stop` until
+    /// iteration `from`, then linearly to 0 at `until`, and from there the
+    /// paper's hard stop, so training ends on the rule evaluation uses (issue
+    /// 19, teaching: single moves kept at c_1 just below t_eps counted half a
+    /// segment in training and a whole one in the hard test). Left out of the
+    /// serialised config while off. Not in the paper: docs/model.md, "Soft stop".
+    #[serde(skip_serializing_if = "SoftStopAnneal::is_off")]
+    pub soft_stop_anneal: SoftStopAnneal,
+}
+
+/// `train.soft_stop_anneal`: where the soft stop's tau falls to 0.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SoftStopAnneal {
+    /// The last iteration at the full `model.soft_stop`.
+    pub from: u64,
+    /// The first iteration with the hard stop (0: off).
+    pub until: u64,
+}
+
+impl SoftStopAnneal {
+    fn is_off(&self) -> bool {
+        self.until == 0
+    }
+
+    /// tau after `it` iterations, from `tau` at `from` linearly to 0 at `until`.
+    pub fn tau_at(&self, tau: f64, it: u64) -> f64 {
+        if self.is_off() || it <= self.from {
+            tau
+        } else if it >= self.until {
+            0.0
+        } else {
+            tau * (self.until - it) as f64 / (self.until - self.from) as f64
+        }
+    }
 }
 
 /// `train.t_eps_late`: the stop threshold from one iteration on.
@@ -438,6 +473,29 @@ impl Restarts {
             0
         }
     }
+}
+
+/// `train.soft_stop_anneal` narrows a soft stop that is on, and ends in the run.
+fn validate_soft_stop_anneal(t: &TrainConfig, soft_stop: f64) -> Result<(), ConfigError> {
+    let a = t.soft_stop_anneal;
+    if a.is_off() && a.from == 0 {
+        return Ok(());
+    }
+    if soft_stop == 0.0 {
+        return Err(bad(
+            "train.soft_stop_anneal",
+            format!("{{from: {}, until: {}}}", a.from, a.until),
+            "narrows the soft stop, which is off: set model.soft_stop > 0 (e.g. 0.05) or leave soft_stop_anneal out",
+        ));
+    }
+    if !(a.from < a.until && a.until <= t.iterations) {
+        return Err(bad(
+            "train.soft_stop_anneal.until",
+            a.until,
+            "give from < until <= train.iterations (tau falls to 0 between them), e.g. {from: 20000, until: 27000}",
+        ));
+    }
+    Ok(())
 }
 
 /// `train.t_eps_late` acts before the end of the run, with a threshold in (0, 1].
@@ -614,6 +672,7 @@ impl Default for TrainConfig {
             revive_redundant: 0.0,
             reinit_inference: 0,
             t_eps_late: TEpsLate::default(),
+            soft_stop_anneal: SoftStopAnneal::default(),
             segment_cost: 0.0,
         }
     }
@@ -761,6 +820,14 @@ impl RunConfig {
         }
     }
 
+    /// The soft stop's tau in training after `iteration` iterations:
+    /// `model.soft_stop`, narrowed by `train.soft_stop_anneal` (0: hard stop).
+    pub fn soft_stop_at(&self, iteration: u64) -> f64 {
+        self.train
+            .soft_stop_anneal
+            .tau_at(self.model.soft_stop, iteration)
+    }
+
     /// Train `iterations` iterations with every schedule shortened in proportion
     /// (Table I's schedules span the whole run), so a quick look is the same
     /// experiment compressed (`--iterations` of `skid run` and `skid train`).
@@ -783,6 +850,11 @@ impl RunConfig {
         }
         if t.t_eps_late.from > 0 {
             t.t_eps_late.from = scale(t.t_eps_late.from).max(1);
+        }
+        if !t.soft_stop_anneal.is_off() {
+            let a = &mut t.soft_stop_anneal;
+            a.from = scale(a.from).min(iterations.saturating_sub(1));
+            a.until = scale(a.until).clamp(a.from + 1, iterations.max(a.from + 1));
         }
         t.iterations = iterations;
     }
@@ -816,6 +888,8 @@ impl RunConfig {
             serde_json::to_value(self.model.preprocess).expect("Preprocess serialises to JSON");
         v["model"]["soft_stop"] = serde_json::json!(self.model.soft_stop);
         v["train"]["segment_cost"] = serde_json::json!(self.train.segment_cost);
+        v["train"]["soft_stop_anneal"] = serde_json::to_value(self.train.soft_stop_anneal)
+            .expect("SoftStopAnneal serialises to JSON");
         v["method"] = serde_json::to_value(self.method).expect("Method serialises to JSON");
         v["peers"] = serde_json::to_value(&self.peers).expect("PeersConfig serialises to JSON");
         v
@@ -932,6 +1006,7 @@ impl RunConfig {
                 "a cost per segment needs the soft stop (model.soft_stop > 0, e.g. 0.05): with the hard stop the count has no gradient",
             ));
         }
+        validate_soft_stop_anneal(t, m.soft_stop)?;
         if t.iterations == 0 {
             return Err(bad(
                 "train.iterations",
@@ -1177,6 +1252,51 @@ mod tests {
         cost.validate().unwrap();
         cost.train.segment_cost = -1.0;
         assert_eq!(cost.validate().unwrap_err().field, "train.segment_cost");
+    }
+
+    /// `train.soft_stop_anneal`: off and left out of the job id by default;
+    /// needs the soft stop and from < until <= iterations; tau is
+    /// `model.soft_stop` up to `from`, falls linearly, and is 0 (hard) from `until`.
+    #[test]
+    fn the_soft_stop_anneal_is_checked_and_narrows_tau_to_the_hard_stop() {
+        let base = RunConfig::preset("teaching-2d-standin").unwrap();
+        assert!(!serde_json::to_string(&base)
+            .unwrap()
+            .contains("soft_stop_anneal"));
+        let anneal = |tau, from, until| {
+            let mut c = base.clone();
+            c.model.soft_stop = tau;
+            c.train.soft_stop_anneal = SoftStopAnneal { from, until };
+            c
+        };
+        let field = |c: RunConfig| c.validate().unwrap_err().field;
+        assert_eq!(field(anneal(0.0, 100, 200)), "train.soft_stop_anneal");
+        assert_eq!(
+            field(anneal(0.05, 200, 200)),
+            "train.soft_stop_anneal.until"
+        );
+        assert_eq!(
+            field(anneal(0.05, 100, 30_001)),
+            "train.soft_stop_anneal.until"
+        );
+        assert_eq!(field(anneal(0.05, 100, 0)), "train.soft_stop_anneal.until");
+        let c = anneal(0.05, 20_000, 25_000);
+        c.validate().unwrap();
+        assert!(serde_json::to_string(&c)
+            .unwrap()
+            .contains("\"soft_stop_anneal\""));
+        let taus: Vec<f64> = [0, 20_000, 22_500, 24_999, 25_000, 30_000]
+            .iter()
+            .map(|&it| c.soft_stop_at(it))
+            .collect();
+        assert_eq!(&taus[..3], &[0.05, 0.05, 0.025]);
+        assert!(taus[3] > 0.0 && taus[3] < 1e-4);
+        assert_eq!(&taus[4..], &[0.0, 0.0]);
+        assert_eq!(anneal(0.05, 0, 0).soft_stop_at(29_999), 0.05);
+        let mut short = c.clone();
+        short.shorten(3);
+        short.validate().unwrap();
+        assert_eq!(short.soft_stop_at(3), 0.0);
     }
 
     #[test]

@@ -580,6 +580,7 @@ fn run_until(
     while state.iteration < until {
         stop_if_interrupted(setup, state, opts, phase)?;
         setup.model.cfg.t_eps = setup.cfg.t_eps_at(state.iteration);
+        setup.model.cfg.soft_stop = setup.cfg.soft_stop_at(state.iteration);
         // Continuous learning: at a phase change, store the finished phase's
         // model and switch the training data.
         let change = setup
