@@ -15,9 +15,6 @@ use std::path::Path;
 use skid::apply::load::TrainedRun;
 use skid::evaluation::{self, Segmentation};
 
-/// Seed of the search's draws (any fixed value; printed rows depend on it).
-const SEARCH_SEED: u64 = 19;
-
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let dir = args
@@ -35,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &run.test,
             run.priors(),
             samples,
-            SEARCH_SEED,
+            evaluation::SEARCH_SEED,
         );
         println!("| {samples} | {} |", row(&run, segs));
     }

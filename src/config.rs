@@ -87,6 +87,19 @@ pub struct ModelConfig {
     /// docs/model.md, "Soft stop".
     #[serde(skip_serializing_if = "is_zero")]
     pub soft_stop: f64,
+    /// Posterior search in every evaluation (not the paper's): the test
+    /// model keeps, per trajectory, the best-fitting (least squared error
+    /// canvas) of its segmentation with z_d at the mean of q(z_d) and this
+    /// many more with z_d drawn from q(z_d); no label is read
+    /// (`evaluation::segment_all_search`). 0 (the default, left out of the
+    /// serialised config): the paper's test model, z_d at its mean.
+    /// docs/model.md, "Posterior search".
+    #[serde(skip_serializing_if = "is_zero_draws")]
+    pub search: usize,
+}
+
+fn is_zero_draws(v: &usize) -> bool {
+    *v == 0
 }
 
 /// The preprocessing p(tau) of the inference RNN's input (paper Sec. II-A: "we
@@ -188,6 +201,7 @@ impl Default for ModelConfig {
             skill_sample: SkillSample::Relaxed,
             preprocess: Preprocess::MeanVelocity,
             soft_stop: 0.0,
+            search: 0,
         }
     }
 }
@@ -887,6 +901,7 @@ impl RunConfig {
         v["model"]["preprocess"] =
             serde_json::to_value(self.model.preprocess).expect("Preprocess serialises to JSON");
         v["model"]["soft_stop"] = serde_json::json!(self.model.soft_stop);
+        v["model"]["search"] = serde_json::json!(self.model.search);
         v["train"]["segment_cost"] = serde_json::json!(self.train.segment_cost);
         v["train"]["soft_stop_anneal"] = serde_json::to_value(self.train.soft_stop_anneal)
             .expect("SoftStopAnneal serialises to JSON");
@@ -990,6 +1005,13 @@ impl RunConfig {
                 "model.soft_stop",
                 m.soft_stop,
                 "the soft stop's width tau must lie in [0, 0.5] (a fraction of the trajectory, e.g. 0.02; 0 = the paper's hard stop)",
+            ));
+        }
+        if m.search > 4096 {
+            return Err(bad(
+                "model.search",
+                m.search,
+                "draws of z_d per test trajectory must be at most 4096 (each is a full test pass; 64 finds what 256 does on teaching)",
             ));
         }
         if !(t.segment_cost.is_finite() && t.segment_cost >= 0.0) {
@@ -1252,6 +1274,18 @@ mod tests {
         cost.validate().unwrap();
         cost.train.segment_cost = -1.0;
         assert_eq!(cost.validate().unwrap_err().field, "train.segment_cost");
+    }
+
+    /// `model.search`: off and left out of the job id by default; at most 4096.
+    #[test]
+    fn the_posterior_search_is_checked_and_left_out_of_the_job_id_when_off() {
+        let mut c = RunConfig::preset("teaching-2d-standin").unwrap();
+        assert!(!serde_json::to_string(&c).unwrap().contains("search"));
+        c.model.search = 64;
+        c.validate().unwrap();
+        assert!(serde_json::to_string(&c).unwrap().contains("\"search\":64"));
+        c.model.search = 5000;
+        assert_eq!(c.validate().unwrap_err().field, "model.search");
     }
 
     /// `train.soft_stop_anneal`: off and left out of the job id by default;

@@ -152,7 +152,7 @@ impl TrainedRun {
 
     /// The test model's segmentation of every row of `inputs`.
     pub fn segment_inputs(&self, inputs: &Inputs) -> Vec<Segmentation> {
-        evaluation::segment_all(&self.model, &self.weights, inputs, self.priors())
+        evaluation::segment_test(&self.model, &self.weights, inputs, self.priors())
     }
 
     /// The library decoded from one-hots, each skill L × D in data units.

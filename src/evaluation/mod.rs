@@ -71,7 +71,7 @@ pub fn evaluate(
     p_sigma: f64,
     priors: Priors,
 ) -> Evaluation {
-    let segmentations = segment_all(model, w, test, priors);
+    let segmentations = segment_test(model, w, test, priors);
     let test_ll = mean_log_lik(&segmentations, test, p_sigma);
     let library: Vec<Vec<f32>> = model.library(w).iter().map(|s| stdz.invert(s)).collect();
     let conditioning = model.conditioning();
@@ -155,6 +155,19 @@ pub fn segment_all(model: &Skid, w: &[C2], inputs: &Inputs, priors: Priors) -> V
         ));
     }
     out
+}
+
+/// Seed of the draws of the posterior search (`model.search`; any fixed value).
+pub const SEARCH_SEED: u64 = 19;
+
+/// The test model's segmentation of every row: z_d at its mean
+/// ([`segment_all`], the paper's), or with `model.search` draws the best fit
+/// of [`segment_all_search`].
+pub fn segment_test(model: &Skid, w: &[C2], inputs: &Inputs, priors: Priors) -> Vec<Segmentation> {
+    match model.cfg.search {
+        0 => segment_all(model, w, inputs, priors),
+        k => segment_all_search(model, w, inputs, priors, k, SEARCH_SEED),
+    }
 }
 
 /// Posterior search at test time (issue 19; not in the paper, docs/model.md,
@@ -420,5 +433,18 @@ mod tests {
         // The same seed repeats to the bit; another seed draws other cuts.
         assert_eq!(segment_all_search(&skid, &w, &inputs, priors, 8, 1), search);
         assert_ne!(segment_all_search(&skid, &w, &inputs, priors, 8, 2), search);
+    }
+
+    /// `model.search` switches the test model between the two: off it is the
+    /// mean, on it is the search with [`SEARCH_SEED`].
+    #[test]
+    fn the_test_model_searches_when_model_search_is_set() {
+        let (mut skid, w, inputs, priors) = setup(40);
+        let mean = segment_all(&skid, &w, &inputs, priors);
+        assert_eq!(segment_test(&skid, &w, &inputs, priors), mean);
+        skid.cfg.search = 8;
+        let search = segment_all_search(&skid, &w, &inputs, priors, 8, SEARCH_SEED);
+        assert_ne!(search, mean);
+        assert_eq!(segment_test(&skid, &w, &inputs, priors), search);
     }
 }

@@ -226,7 +226,7 @@ fn resolve(
             .map(|(a, &i)| a.value_locs[i])
     };
     let mut config = deserialize(spec, &tree)?;
-    config.train.seed = derive_seed(&spec.name, &values, seed_index);
+    config.train.seed = derive_seed(&spec.seed_name, &values, seed_index);
     if let Some(it) = iterations {
         config.shorten(it);
     }
@@ -411,6 +411,35 @@ mod tests {
             derive_seed("other", &full.jobs[0].point, 0),
             seeds[0],
             "the spec name enters the seed"
+        );
+    }
+
+    /// `seeds_of`: the jobs take the named spec's run seeds (a test-time
+    /// change on the same training runs); a name with no spec file is refused.
+    #[test]
+    fn seeds_of_takes_the_run_seeds_of_the_named_spec() {
+        let dir = tempfile::tempdir().unwrap();
+        let base = "dataset: synthetic-1d\nseeds: 2\n";
+        std::fs::write(dir.path().join("first.yaml"), base).unwrap();
+        let paired = format!("{base}seeds_of: first\nmodel: {{search: 4}}\n");
+        let load = |name: &str, text: &str| {
+            Spec::parse(&dir.path().join(format!("{name}.yaml")), text.as_bytes())
+        };
+        let seeds = |spec: &Spec| -> Vec<u64> {
+            let p = Plan::new(spec, &PlanOptions::default()).unwrap();
+            p.jobs.iter().map(|j| j.config.train.seed).collect()
+        };
+        let first = load("first", base).unwrap();
+        let second = load("second", &paired).unwrap();
+        let alone = load("second", base).unwrap();
+        assert_eq!(seeds(&second), seeds(&first));
+        assert_ne!(seeds(&alone), seeds(&first));
+        let err = load("third", &format!("{base}seeds_of: firts\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("`seeds_of`") && err.contains("no spec `firts`"),
+            "{err}"
         );
     }
 

@@ -18,7 +18,7 @@ use crate::config::{ConfigError, RunConfig};
 pub use crate::data::PRESETS as DATASETS;
 
 /// Top-level keys of a spec, each with what it takes.
-const TOP_KEYS: [(&str, &str); 10] = [
+const TOP_KEYS: [(&str, &str); 11] = [
     ("description", "free text saying what the experiment shows"),
     ("dataset", "a preset name"),
     (
@@ -32,6 +32,10 @@ const TOP_KEYS: [(&str, &str); 10] = [
     (
         "seeds",
         "a count (`seeds: 10`) or a list of seed indices (`seeds: [0, 3]`)",
+    ),
+    (
+        "seeds_of",
+        "the name of another spec in the same folder whose run seeds these jobs take (paired runs)",
     ),
     (
         "sweep",
@@ -113,6 +117,8 @@ pub struct Spec {
     pub base: J,
     /// Seed indices; each job's run seed is derived from one of them.
     pub seeds: Vec<u64>,
+    /// The name run seeds are derived from: `seeds_of`, or the spec's own.
+    pub seed_name: String,
     pub sweep: Vec<Axis>,
     /// Every leaf the spec set, as (dotted path, location).
     pub(crate) set_at: Vec<(String, Loc)>,
@@ -170,7 +176,9 @@ impl Spec {
         eval_every(&root, &mut base, &mut set_at)?;
         let (seeds, sweep) = (seeds(&root)?, sweep(&root, &base)?);
         check_size(&root, &seeds, &sweep)?;
+        let seed_name = seeds_of(&root, path)?.unwrap_or_else(|| name.clone());
         Ok(Spec {
+            seed_name,
             name,
             path: path.to_path_buf(),
             description: description(&root)?,
@@ -391,6 +399,34 @@ fn description(root: &Node) -> Result<Option<String>, Problem> {
             format!("expected text, found {}", n.type_name()),
         )),
     }
+}
+
+/// `seeds_of: NAME`: another spec of the same folder, whose run seeds the
+/// jobs take, so a change that acts only at test time (`model.search`) is
+/// compared on the very same training runs.
+fn seeds_of(root: &Node, path: &Path) -> Result<Option<String>, Problem> {
+    let Some((_, n)) = root.get("seeds_of") else {
+        return Ok(None);
+    };
+    let Value::Str(other) = &n.value else {
+        return Err(problem(
+            n.loc,
+            "seeds_of",
+            format!("expected a spec name, found {}", n.type_name()),
+        ));
+    };
+    let file = path.with_file_name(format!("{other}.yaml"));
+    if !file.is_file() {
+        return Err(problem(
+            n.loc,
+            "seeds_of",
+            format!(
+                "no spec `{other}` beside this one ({} does not exist): name a spec file without `.yaml`",
+                file.display()
+            ),
+        ));
+    }
+    Ok(Some(other.clone()))
 }
 
 fn positive_int(node: &Node, key: &str, what: &str) -> Result<u64, Problem> {
