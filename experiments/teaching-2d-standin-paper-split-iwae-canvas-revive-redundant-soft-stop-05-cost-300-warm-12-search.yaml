@@ -8,10 +8,11 @@
 # segment-count accuracy from 0.574-0.824 to 0.750-0.868 (median 0.818): the
 # posterior holds the whole moves, its mean does not (IWAE rewards the best
 # of K = 20 draws, the paper's test model uses the mean). Not in the paper.
-# 5 runs.
-description: 2-D teaching stand-in, test set from the training demonstrations, IWAE over the canvas term, unused and redundant slots revived, soft stop tau 0.05, a cost of 300 nats per segment, the Gumbel temperature 2 -> 1.2 and posterior search with 64 draws in every evaluation (not the paper's), 5 runs (issue 19).
+# 10 runs (seeds 5-9 train models -warm-12 has not stored; their mean-cut
+# scores come from examples/search_cuts with K = 0).
+description: 2-D teaching stand-in, test set from the training demonstrations, IWAE over the canvas term, unused and redundant slots revived, soft stop tau 0.05, a cost of 300 nats per segment, the Gumbel temperature 2 -> 1.2 and posterior search with 64 draws in every evaluation (not the paper's), 10 runs (issue 19).
 dataset: teaching-2d-standin
-seeds: 5
+seeds: 10
 seeds_of: teaching-2d-standin-paper-split-iwae-canvas-revive-redundant-soft-stop-05-cost-300-warm-12
 eval_every: 500
 data:
