@@ -308,6 +308,17 @@ pub struct TrainConfig {
     /// "Reviving unused skills".
     #[serde(skip_serializing_if = "is_zero_share")]
     pub revive_redundant: f64,
+    /// With `revive_every`: the iterations a copy is given to split what its
+    /// source held. For this long after a `revive_every` check copies slot
+    /// `from` into `to`, neither is freed by a later check, and no check runs
+    /// in the last this many iterations of training (issue 19, teaching: at
+    /// a warm Gumbel temperature a copy and its source are still alike 1,000
+    /// iterations on, so the next check frees one of them again, and copies
+    /// made at the last checks end the run as duplicates, i.e. missed
+    /// skills). 0 (the default, left out of the serialised config): off.
+    /// Not in the paper: docs/model.md, "Reviving unused skills".
+    #[serde(skip_serializing_if = "is_zero_iterations")]
+    pub revive_grace: u64,
     /// At this iteration (0: never), the inference network (the RNN and its
     /// output layers, `rnn.*` and `out.*`) is drawn afresh while the skill
     /// library and the conditioning keep what they learned: does a
@@ -574,6 +585,20 @@ fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
         ));
     }
     validate_t_eps_late(t)?;
+    if t.revive_grace > 0 && t.revive_every == 0 {
+        return Err(bad(
+            "train.revive_grace",
+            t.revive_grace,
+            "acts only at train.revive_every checks: set revive_every, or 0 (off)",
+        ));
+    }
+    if t.revive_grace >= t.iterations {
+        return Err(bad(
+            "train.revive_grace",
+            t.revive_grace,
+            "leaves no iteration for a revival check: give fewer iterations than train.iterations, or 0 (off)",
+        ));
+    }
     if t.revive_every > t.iterations {
         return Err(bad(
             "train.revive_every",
@@ -684,6 +709,7 @@ impl Default for TrainConfig {
             revive_every: 0,
             revive_below: REVIVE_BELOW,
             revive_redundant: 0.0,
+            revive_grace: 0,
             reinit_inference: 0,
             t_eps_late: TEpsLate::default(),
             soft_stop_anneal: SoftStopAnneal::default(),
@@ -859,6 +885,9 @@ impl RunConfig {
         if t.revive_every > 0 {
             t.revive_every = scale(t.revive_every).max(1);
         }
+        if t.revive_grace > 0 {
+            t.revive_grace = scale(t.revive_grace).clamp(1, iterations.saturating_sub(1).max(1));
+        }
         if t.reinit_inference > 0 {
             t.reinit_inference = scale(t.reinit_inference).max(1);
         }
@@ -893,6 +922,7 @@ impl RunConfig {
         v["train"]["revive_every"] = serde_json::json!(self.train.revive_every);
         v["train"]["revive_below"] = serde_json::json!(self.train.revive_below);
         v["train"]["revive_redundant"] = serde_json::json!(self.train.revive_redundant);
+        v["train"]["revive_grace"] = serde_json::json!(self.train.revive_grace);
         v["train"]["reinit_inference"] = serde_json::json!(self.train.reinit_inference);
         v["train"]["t_eps_late"] =
             serde_json::to_value(self.train.t_eps_late).expect("TEpsLate serialises to JSON");
@@ -1449,6 +1479,34 @@ mod tests {
             Some("train.revive_redundant"),
             "without a revival check it never acts"
         );
+        assert_eq!(
+            field(|t| t.revive_grace = 3000).as_deref(),
+            Some("train.revive_grace"),
+            "without revive_every it never acts"
+        );
+        assert_eq!(
+            field(|t| {
+                t.revive_every = 1000;
+                t.revive_grace = 3000;
+            }),
+            None
+        );
+        assert_eq!(
+            field(|t| {
+                t.revive_every = 1000;
+                t.revive_grace = 30_000;
+            })
+            .as_deref(),
+            Some("train.revive_grace")
+        );
+        let mut short = RunConfig::preset("synthetic-1d").unwrap();
+        (short.train.revive_every, short.train.revive_grace) = (1000, 3000);
+        short.shorten(300);
+        assert_eq!(
+            (short.train.revive_every, short.train.revive_grace),
+            (10, 30)
+        );
+        short.validate().unwrap();
         assert_eq!(field(|t| t.validation = 1000), None);
         assert_eq!(
             field(|t| {
@@ -1481,6 +1539,7 @@ mod tests {
         assert!(plain["train"].get("revive_every").is_none());
         assert!(plain["train"].get("revive_below").is_none());
         assert!(plain["train"].get("revive_redundant").is_none());
+        assert!(plain["train"].get("revive_grace").is_none());
         assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
         assert_eq!(full["method"], "skid");
@@ -1496,6 +1555,7 @@ mod tests {
         assert_eq!(full["train"]["revive_every"], 0);
         assert_eq!(full["train"]["revive_below"], 0.01);
         assert_eq!(full["train"]["revive_redundant"], 0.0);
+        assert_eq!(full["train"]["revive_grace"], 0);
         let back: RunConfig = serde_json::from_value(full).unwrap();
         assert_eq!(back, c);
         let mut on = c.clone();

@@ -599,6 +599,64 @@ fn revive_redundant_frees_the_cheapest_used_slot_and_the_run_repeats_exactly() {
     assert_same_outputs(&a, &b);
 }
 
+/// `train.revive_grace`: no check in the last `grace` iterations, and a slot
+/// copied from or into within the grace is not freed by a later check; the run
+/// still repeats exactly.
+#[test]
+fn revive_grace_holds_fresh_copies_and_skips_the_last_checks() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tiny_config(tmp.path(), |c| {
+        c["train"]["revive_every"] = 4.into();
+        c["train"]["revive_redundant"] = 0.99.into();
+        c["train"]["revive_grace"] = 8.into();
+    });
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    train_ok(&cfg, &a);
+    train_ok(&cfg, &b);
+    let text = std::fs::read_to_string(a.join("summary.json")).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let records = summary["revived"].as_array().expect("revived");
+    let at: Vec<u64> = records
+        .iter()
+        .map(|r| r["iteration"].as_u64().unwrap())
+        .collect();
+    assert_eq!(at, vec![4, 8, 12, 16], "20 + 8 is past the 24 iterations");
+    let copies = |r: &serde_json::Value| -> Vec<(u64, u64)> {
+        serde_json::from_value(r["copies"].clone()).unwrap()
+    };
+    let mut freed = 0;
+    for (j, r) in records.iter().enumerate() {
+        for (to, _) in copies(r) {
+            freed += 1;
+            for earlier in records[..j]
+                .iter()
+                .filter(|e| at[j] < e["iteration"].as_u64().unwrap() + 8)
+            {
+                let held: Vec<u64> = copies(earlier).iter().flat_map(|&(t, f)| [t, f]).collect();
+                assert!(
+                    !held.contains(&to),
+                    "slot {to} freed in its grace: {records:?}"
+                );
+            }
+        }
+    }
+    assert!(freed > 0, "no check copied anything: {records:?}");
+    assert_same_outputs(&a, &b);
+    let late = tiny_config(tmp.path(), |c| {
+        c["train"]["revive_every"] = 4.into();
+        c["train"]["revive_grace"] = 24.into();
+    });
+    let o = skid(&[
+        "train",
+        "--config",
+        late.to_str().unwrap(),
+        "--out",
+        tmp.path().join("late").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("train.revive_grace"), "{}", stderr(&o));
+}
+
 /// `train.reinit_inference` redraws the inference network once, at its
 /// iteration (logged), so the run parts from the one without; it still repeats
 /// exactly, and an iteration at or past the end is refused before training.

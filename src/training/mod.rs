@@ -586,7 +586,10 @@ fn run_until(
         let change = setup
             .phase_for(state.iteration)
             .filter(|&k| k != setup.phase);
-        if change.is_none() && revive::due(t.revive_every, state.iteration) {
+        if change.is_none()
+            && revive::due(t.revive_every, state.iteration)
+            && revive::in_time(t.revive_grace, t.iterations, state.iteration)
+        {
             let revival = revive::revive_unused(setup, state, setup.phase, Some(state.iteration));
             state.revived.push(revival);
         }

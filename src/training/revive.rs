@@ -44,6 +44,29 @@ pub fn due(every: u64, iteration: u64) -> bool {
     every > 0 && iteration > 0 && iteration.is_multiple_of(every)
 }
 
+/// Whether a `train.revive_every` check after `iteration` iterations leaves a
+/// copy its `train.revive_grace` before training ends (always, with no grace).
+pub fn in_time(grace: u64, iterations: u64, iteration: u64) -> bool {
+    grace == 0 || iteration + grace <= iterations
+}
+
+/// Per slot of `skills`: whether a `train.revive_every` check fewer than
+/// `grace` iterations before `iteration` copied from it or into it, so it is not
+/// freed now (`train.revive_grace`; phase changes record no iteration and
+/// protect nothing).
+pub fn in_grace(revived: &[Revival], grace: u64, iteration: u64, skills: usize) -> Vec<bool> {
+    let mut held = vec![false; skills];
+    let recent = revived.iter().filter(|r| {
+        r.iteration
+            .is_some_and(|i| i < iteration && iteration < i + grace)
+    });
+    for &(to, from) in recent.flat_map(|r| &r.copies) {
+        held[to] = true;
+        held[from] = true;
+    }
+    held
+}
+
 /// At the change to `phase` (`iteration`: none), or at a `train.revive_every`
 /// check inside it: the test model segments the phase's scoring trajectories;
 /// each unused slot takes a copy of a used one in the parameters, Adam's
@@ -65,8 +88,12 @@ pub fn revive_unused(
     } else {
         Vec::new()
     };
-    let extra = cheapest(&uses, t.revive_below, &removal, t.revive_redundant);
-    let copies = plan(&uses, &error, t.revive_below, extra);
+    let held = match iteration {
+        Some(i) => in_grace(&state.revived, t.revive_grace, i, uses.len()),
+        None => vec![false; uses.len()],
+    };
+    let extra = cheapest(&uses, t.revive_below, &removal, t.revive_redundant, &held);
+    let copies = plan(&uses, &error, t.revive_below, extra, &held);
     for &(to, from) in &copies {
         let entries = setup.model.slot_copies(from, to);
         copy_in_store(&mut state.params, &entries);
@@ -207,10 +234,17 @@ pub fn stretched_error(
 
 /// The used slot (at least `below` of the segments) with the smallest
 /// removal cost, if that is under `share`; none while `removal` is empty.
-fn cheapest(uses: &[usize], below: f64, removal: &[f64], share: f64) -> Option<usize> {
+/// Slots `held` in their grace are left out.
+fn cheapest(
+    uses: &[usize],
+    below: f64,
+    removal: &[f64],
+    share: f64,
+    held: &[bool],
+) -> Option<usize> {
     let total: usize = uses.iter().sum();
     (0..removal.len())
-        .filter(|&k| !is_unused(uses[k], total, below))
+        .filter(|&k| !is_unused(uses[k], total, below) && !held[k])
         .min_by(|&a, &b| removal[a].total_cmp(&removal[b]).then(a.cmp(&b)))
         .filter(|&k| removal[k] < share)
 }
@@ -222,11 +256,20 @@ fn is_unused(uses: usize, total: usize, below: f64) -> bool {
 /// (unused slot, source) pairs: the used slots are sources in the order of
 /// their error, largest first, cycling if more slots are unused than used.
 /// A slot given fewer than `below` of all segments is unused; `extra`, a
-/// used slot, is revived too (after the unused ones) and is no source.
-fn plan(uses: &[usize], error: &[f64], below: f64, extra: Option<usize>) -> Vec<(usize, usize)> {
+/// used slot, is revived too (after the unused ones) and is no source. An
+/// unused slot `held` in its grace is neither revived nor a source.
+fn plan(
+    uses: &[usize],
+    error: &[f64],
+    below: f64,
+    extra: Option<usize>,
+    held: &[bool],
+) -> Vec<(usize, usize)> {
     let total: usize = uses.iter().sum();
     let unused = |k: &usize| is_unused(uses[*k], total, below);
-    let (mut idle, mut used): (Vec<usize>, Vec<usize>) = (0..uses.len()).partition(unused);
+    let (mut idle, mut used): (Vec<usize>, Vec<usize>) = (0..uses.len())
+        .filter(|&k| !(held[k] && is_unused(uses[k], total, below)))
+        .partition(unused);
     if let Some(k) = extra {
         used.retain(|&j| j != k);
         idle.push(k);
@@ -245,37 +288,83 @@ mod tests {
         let uses = [100, 150, 0, 150, 1, 0];
         let error = [5.0, 30.0, 0.0, 12.0, 99.0, 0.0];
         assert_eq!(
-            plan(&uses, &error, 0.01, None),
+            plan(&uses, &error, 0.01, None, &[false; 6]),
             vec![(2, 1), (4, 3), (5, 0)]
         );
         // At 30 %, slot 0 (100 of 401 = 25 %) is unused too, and takes the next source in turn.
         assert_eq!(
-            plan(&uses, &error, 0.3, None),
+            plan(&uses, &error, 0.3, None, &[false; 6]),
             vec![(0, 1), (2, 3), (4, 1), (5, 3)]
         );
         // A redundant used slot is revived after the unused ones and is no source.
         assert_eq!(
-            plan(&uses, &error, 0.01, Some(1)),
+            plan(&uses, &error, 0.01, Some(1), &[false; 6]),
             vec![(2, 3), (4, 0), (5, 3), (1, 0)]
         );
         // Everything used: nothing to revive; nothing used: nothing to copy from.
-        assert!(plan(&[10, 10, 10], &[1.0, 2.0, 3.0], 0.01, None).is_empty());
-        assert!(plan(&[0, 0], &[0.0, 0.0], 0.01, None).is_empty());
+        assert!(plan(&[10, 10, 10], &[1.0, 2.0, 3.0], 0.01, None, &[false; 3]).is_empty());
+        assert!(plan(&[0, 0], &[0.0, 0.0], 0.01, None, &[false; 2]).is_empty());
+    }
+
+    #[test]
+    fn slots_copied_within_the_grace_are_not_freed_and_no_check_runs_at_the_end() {
+        let check = |iteration, copies| Revival {
+            phase: 0,
+            iteration,
+            copies,
+            uses: Vec::new(),
+            removal_cost: Vec::new(),
+        };
+        // Copies at 1000 (slot 3 <- 1) and 2000 (slot 0 <- 2); a phase change copied 4 <- 5.
+        let revived = [
+            check(Some(1000), vec![(3, 1)]),
+            check(None, vec![(4, 5)]),
+            check(Some(2000), vec![(0, 2)]),
+        ];
+        let held = |i| in_grace(&revived, 1500, i, 6);
+        assert_eq!(held(2000), [false, true, false, true, false, false]);
+        assert_eq!(
+            held(1000),
+            [false; 6],
+            "a check's own copies are not yet recorded"
+        );
+        let second = [true, false, true, false, false, false];
+        assert_eq!(
+            held(2500),
+            second,
+            "1000 + 1500 is past the first copy's grace"
+        );
+        assert_eq!(held(3499), second);
+        assert_eq!(held(3500), [false; 6]);
+        assert_eq!(in_grace(&revived, 0, 2000, 6), [false; 6], "off");
+        // The held cheapest slot (3) is skipped for the next, and a held unused one is left alone.
+        let (uses, removal) = ([100, 0, 80, 50], [0.30, 0.0, 0.05, 0.01]);
+        let hold = [false, false, false, true];
+        assert_eq!(cheapest(&uses, 0.01, &removal, 0.1, &hold), Some(2));
+        assert_eq!(cheapest(&uses, 0.01, &removal, 0.02, &hold), None);
+        let error = [5.0, 0.0, 9.0, 1.0];
+        assert_eq!(plan(&uses, &error, 0.01, None, &hold), vec![(1, 2)]);
+        let hold_unused = [false, true, false, false];
+        assert!(plan(&uses, &error, 0.01, None, &hold_unused).is_empty());
+        // A check must leave the grace before the end: at 30,000 iterations and 3,000, the last is at 27,000.
+        assert!(in_time(3000, 30_000, 27_000));
+        assert!(!in_time(3000, 30_000, 27_001));
+        assert!(in_time(0, 30_000, 29_999), "off");
     }
 
     #[test]
     fn the_cheapest_used_slot_is_redundant_only_under_the_share() {
         let uses = [100, 0, 80, 50];
         let removal = [0.30, 0.0, 0.05, 0.01];
-        assert_eq!(cheapest(&uses, 0.01, &removal, 0.02), Some(3));
+        assert_eq!(cheapest(&uses, 0.01, &removal, 0.02, &[false; 4]), Some(3));
         assert_eq!(
-            cheapest(&uses, 0.01, &removal, 0.01),
+            cheapest(&uses, 0.01, &removal, 0.01, &[false; 4]),
             None,
             "0.01 is not under 0.01"
         );
         // Slot 3 (50 of 230) is unused at a 30 % line, so the cheapest used one is slot 2.
-        assert_eq!(cheapest(&uses, 0.3, &removal, 0.1), Some(2));
-        assert_eq!(cheapest(&uses, 0.01, &[], 0.5), None, "off");
+        assert_eq!(cheapest(&uses, 0.3, &removal, 0.1, &[false; 4]), Some(2));
+        assert_eq!(cheapest(&uses, 0.01, &[], 0.5, &[false; 4]), None, "off");
     }
 
     #[test]
