@@ -1,8 +1,9 @@
-//! One-off migration (2026-12-17): every stored training `segments.csv` of a
-//! results folder becomes `segments.csv.gz`, byte for byte what a run now
-//! writes (`skid::harness::gzip`), and SHA256SUMS follows. A file whose hash
-//! does not match SHA256SUMS is left alone and named. `whole/segments.csv`
-//! (the small `skid segment` table) stays plain. Safe to run twice.
+//! Migration of stored results to the gzip tables a run now writes: every
+//! training `segments.csv` (2026-12-17), `library.csv` and peer `params.json`
+//! (2026-12-24) of a results folder becomes `<name>.gz`, byte for byte what a
+//! run writes (`skid::harness::gzip`), and SHA256SUMS follows. A file whose
+//! hash does not match SHA256SUMS is left alone and named. `whole/` (the
+//! small `skid segment` tables) stays plain. Safe to run twice.
 //! Run: `cargo run --release --example compress_segments -- [RESULTS_DIR]`.
 
 use std::path::{Path, PathBuf};
@@ -17,14 +18,14 @@ fn main() -> anyhow::Result<()> {
     }
     let sums = hashes::read_sums(&results)?;
     let (mut done, mut before, mut after) = (0, 0u64, 0u64);
-    for plain in found(&results)? {
+    for plain in found(&results, &NAMES)? {
         let name = hashes::relative(&results, &plain);
         if sums.get(&name) != Some(&hashes::hash_file(&plain)?) {
             eprintln!("left alone, does not match SHA256SUMS: {name}");
             continue;
         }
         let bytes = std::fs::read(&plain)?;
-        let gz = plain.with_extension("csv.gz");
+        let gz = PathBuf::from(format!("{}.gz", plain.display()));
         let packed = gzip::compress(&bytes);
         skid::harness::atomic::write_atomic(&gz, &packed)?;
         hashes::record(&results, &lock, std::slice::from_ref(&gz))?;
@@ -37,21 +38,28 @@ fn main() -> anyhow::Result<()> {
         );
     }
     println!(
-        "{done} segments.csv compressed: {:.1} MB -> {:.1} MB",
+        "{done} files ({}) compressed: {:.1} MB -> {:.1} MB",
+        NAMES.join(", "),
         before as f64 / 1e6,
         after as f64 / 1e6
     );
     Ok(())
 }
 
-/// Every `segments.csv` under `dir` outside `whole/`, sorted.
-fn found(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+/// The plain names a run now writes gzip-compressed.
+const NAMES: [&str; 3] = ["segments.csv", "library.csv", "params.json"];
+
+/// Every file named one of `names` under `dir` outside `whole/`, sorted.
+fn found(dir: &Path, names: &[&str]) -> std::io::Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for entry in std::fs::read_dir(dir)? {
         let path = entry?.path();
         if path.is_dir() && path.file_name().is_some_and(|n| n != "whole") {
-            out.extend(found(&path)?);
-        } else if path.file_name().is_some_and(|n| n == "segments.csv") {
+            out.extend(found(&path, names)?);
+        } else if path
+            .file_name()
+            .is_some_and(|n| names.iter().any(|m| n == *m))
+        {
             out.push(path);
         }
     }

@@ -387,7 +387,7 @@ fn a_continuous_job_stopped_after_a_phase_change_keeps_the_finished_phase() {
     assert!(
         reference
             .iter()
-            .any(|(n, _)| n.contains("/phase-1/library.csv")),
+            .any(|(n, _)| n.contains("/phase-1/library.csv.gz")),
         "the uninterrupted run stores phase 1: {:?}",
         reference.iter().map(|(n, _)| n).collect::<Vec<_>>()
     );

@@ -80,7 +80,7 @@ fn run_collect_and_verify_then_a_rerun_runs_nothing() {
             "curve.csv",
             "summary.json",
             "segments.csv.gz",
-            "library.csv",
+            "library.csv.gz",
             "job.yaml",
         ] {
             assert!(d.join(f).is_file(), "{} lacks {f}", d.display());

@@ -57,9 +57,9 @@ fn a_velocity_minima_spec_runs_and_its_runs_table_has_skids_columns() {
             "summary.json",
             "curve.csv",
             "segments.csv.gz",
-            "library.csv",
+            "library.csv.gz",
             "conditioning.csv",
-            "params.json",
+            "params.json.gz",
         ] {
             assert!(
                 job.path().join(f).is_file(),

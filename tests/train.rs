@@ -154,7 +154,7 @@ fn two_runs_with_the_same_seed_are_byte_identical() {
         "curve.csv",
         "params.safetensors",
         "segments.csv.gz",
-        "library.csv",
+        "library.csv.gz",
         "conditioning.csv",
         "summary.json",
     ] {
@@ -240,7 +240,7 @@ fn continuous_learning_switches_the_data_and_stores_each_phase() {
     assert!(temps[0] == temps[1] && temps[1] == temps[2], "{temps:?}");
     assert!(temps[0].parse::<f64>().unwrap() < 1.0);
     for k in 1..=3 {
-        for f in ["segments.csv.gz", "library.csv", "conditioning.csv"] {
+        for f in ["segments.csv.gz", "library.csv.gz", "conditioning.csv"] {
             assert!(
                 out.join(format!("phase-{k}")).join(f).exists(),
                 "phase-{k}/{f}"
@@ -249,12 +249,12 @@ fn continuous_learning_switches_the_data_and_stores_each_phase() {
     }
     // The last phase's snapshot is the final model.
     assert_eq!(
-        std::fs::read(out.join("phase-3/library.csv")).unwrap(),
-        std::fs::read(out.join("library.csv")).unwrap()
+        std::fs::read(out.join("phase-3/library.csv.gz")).unwrap(),
+        std::fs::read(out.join("library.csv.gz")).unwrap()
     );
     assert_ne!(
-        std::fs::read(out.join("phase-1/library.csv")).unwrap(),
-        std::fs::read(out.join("library.csv")).unwrap()
+        std::fs::read(out.join("phase-1/library.csv.gz")).unwrap(),
+        std::fs::read(out.join("library.csv.gz")).unwrap()
     );
 
     let bad = tiny_config(tmp.path(), |c| {
@@ -304,7 +304,8 @@ fn outputs_have_the_documented_columns_and_keys() {
     }
     assert_eq!(summary["final"]["iteration"], 24);
     assert!(summary["provenance"]["crate_version"].is_string());
-    let library = std::fs::read_to_string(out.join("library.csv")).unwrap();
+    let library = skid::harness::gzip::read(&out.join("library.csv.gz")).unwrap();
+    let library = String::from_utf8(library).unwrap();
     assert_eq!(
         library.lines().count(),
         1 + 6 * 50,
@@ -441,7 +442,7 @@ fn restarts_at_phase_changes_pick_a_candidate_per_change_and_repeat_exactly() {
         "summary.json",
         "curve.csv",
         "params.safetensors",
-        "library.csv",
+        "library.csv.gz",
     ] {
         assert_eq!(
             std::fs::read(a.join(f)).unwrap(),

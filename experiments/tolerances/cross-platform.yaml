@@ -21,6 +21,7 @@ metrics:
   # Per-step values and parameters follow the trajectory, not the metric.
   curve.csv:*: .inf
   segments.csv.gz:*: .inf
+  library.csv.gz:*: .inf
   library.csv:*: .inf
   conditioning.csv:*: .inf
   params.safetensors: .inf

@@ -21,7 +21,7 @@ pub struct Cli {
 
 #[derive(clap::Subcommand, Debug)]
 pub enum Command {
-    /// Train one model and write curve.csv, summary.json, params, segments.csv.gz, library.csv.
+    /// Train one model and write curve.csv, summary.json, params, segments.csv.gz, library.csv.gz.
     Train(train::TrainArgs),
     /// Segment recordings (of any length) with a trained model: segments.csv, labels.csv, metrics.json, segments.png.
     Segment(apply::SegmentArgs),

@@ -389,7 +389,7 @@ fn csv_values(path: &Path) -> anyhow::Result<BTreeMap<String, Vec<f64>>> {
 
 /// Dotted key → value of every numeric leaf of a JSON file (provenance and config left out).
 fn json_values(path: &Path) -> anyhow::Result<BTreeMap<String, Vec<f64>>> {
-    let v: serde_json::Value = serde_json::from_slice(&fs::read(path)?)?;
+    let v: serde_json::Value = serde_json::from_slice(&super::gzip::read(path)?)?;
     let mut leaves = Vec::new();
     crate::tables::flatten_json(&v, &mut leaves);
     Ok(leaves

@@ -86,7 +86,7 @@ pub struct Fit {
     pub library: Vec<Vec<f64>>,
     /// S × S row-stochastic skill-transition matrix (row = previous skill).
     pub conditioning: Vec<Vec<f64>>,
-    /// The fitted parameters, stored as `params.json`.
+    /// The fitted parameters, stored as `params.json.gz`.
     pub params: serde_json::Value,
     /// Score of each restart (higher is better) and the one kept.
     pub restart_scores: Vec<f64>,

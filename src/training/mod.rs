@@ -41,7 +41,7 @@ pub struct Progress {
 
 /// Where a run writes and how it reports.
 pub struct RunOptions<'a> {
-    /// Final outputs: curve.csv, summary.json, params.safetensors, segments.csv, library.csv.
+    /// Final outputs: curve.csv, summary.json, params.safetensors, segments.csv.gz, library.csv.gz.
     pub out_dir: &'a Path,
     /// Scratch folder for checkpoints; a run resumes from the checkpoint it finds there.
     pub checkpoint_dir: Option<&'a Path>,

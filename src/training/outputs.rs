@@ -4,9 +4,9 @@
 //! - `curve.csv`: one row per evaluation ([`CurveRow`]);
 //! - `summary.json`: resolved config, provenance, and the `final` and `best`
 //!   (highest test LL) evaluations ([`Summary`]);
-//! - `params.safetensors`: the learned parameters (`params.json` for a peer method);
-//! - `segments.csv`: 8 fixed test trajectories with segmentation, skills and reconstruction;
-//! - `library.csv`: each skill decoded from its one-hot, in data units;
+//! - `params.safetensors`: the learned parameters (`params.json.gz` for a peer method);
+//! - `segments.csv.gz`: the test trajectories with segmentation, skills and reconstruction;
+//! - `library.csv.gz`: each skill decoded from its one-hot, in data units;
 //! - `conditioning.csv`: the conditioning layer's matrix beside the empirical
 //!   transition frequencies of the test segmentations.
 //!
@@ -218,7 +218,7 @@ pub fn write_all(dir: &Path, setup: &Setup, state: &State, eval: &Evaluation) ->
 pub const SELECTED_PARAMS: &str = "params-selected.safetensors";
 
 /// The outputs of a run of a peer method (`crate::peers`): the same files as
-/// SKID's, with the peer's fitted parameters in `params.json` and a curve of
+/// SKID's, with the peer's fitted parameters in `params.json.gz` and a curve of
 /// one row (docs/peers.md, "Outputs").
 pub fn write_peer(dir: &Path, cfg: &RunConfig, run: &crate::peers::PeerRun) -> Result<()> {
     let m = &run.eval.metrics;
@@ -230,7 +230,10 @@ pub fn write_peer(dir: &Path, cfg: &RunConfig, run: &crate::peers::PeerRun) -> R
         cfg,
         (&run.data, &run.stdz),
         &[row],
-        ("params.json", params.as_bytes()),
+        (
+            PEER_PARAMS,
+            &crate::harness::gzip::compress(params.as_bytes()),
+        ),
         Some(super::RestartRecord {
             scores: run.restart_scores.clone(),
             chosen: run.chosen,
@@ -277,6 +280,13 @@ fn write_run(
 /// run (docs/harness.md, "Compressed segments").
 pub const SEGMENTS: &str = "segments.csv.gz";
 
+/// The decoded skill library, gzip-compressed as the segments are (the next
+/// largest table: 125 kB plain for a mocap6 run).
+pub const LIBRARY: &str = "library.csv.gz";
+
+/// A peer's fitted parameters (JSON), gzip-compressed as the segments are.
+pub const PEER_PARAMS: &str = "params.json.gz";
+
 /// The test model's segmentations, library and conditioning.
 fn write_snapshot(dir: &Path, data: (&Dataset, &Standardizer), eval: &Evaluation) -> Result<()> {
     write_atomic(
@@ -284,8 +294,8 @@ fn write_snapshot(dir: &Path, data: (&Dataset, &Standardizer), eval: &Evaluation
         &crate::harness::gzip::compress(segments_csv(data, eval).as_bytes()),
     )?;
     write_atomic(
-        &dir.join("library.csv"),
-        library_csv(data.0, eval).as_bytes(),
+        &dir.join(LIBRARY),
+        &crate::harness::gzip::compress(library_csv(data.0, eval).as_bytes()),
     )?;
     write_atomic(
         &dir.join("conditioning.csv"),
