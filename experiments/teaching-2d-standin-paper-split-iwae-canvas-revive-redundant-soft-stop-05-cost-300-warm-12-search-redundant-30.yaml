@@ -4,7 +4,7 @@
 # piece (start and end at the same goal: a rest drawn as its own segment)
 # while a move, most often a diagonal, has no slot. examples/removal_cost on
 # the 12 final test models (-warm-12-search seeds 0-9, -grace seeds 0-1): in
-# 6 of the 7 runs with such a slot it costs 0.09-0.28 to remove, the other
+# 5 of the 6 runs with such a slot it costs 0.09-0.28 to remove, the other
 # slots (copies made at the last check aside) 0.32 or more but for one
 # mixture of two moves at 0.23, so the 0.1 share (read off the hard-stop
 # runs) rarely frees them. 0.3 is read off these final models, above the
