@@ -47,6 +47,18 @@ fn train_ok(cfg: &Path, out: &Path) -> String {
     stderr(&o)
 }
 
+/// The `revived` records of a run's summary.json and the iteration of each.
+fn revivals(dir: &Path) -> (Vec<serde_json::Value>, Vec<u64>) {
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let records = summary["revived"].as_array().expect("revived").clone();
+    let at = records
+        .iter()
+        .map(|r| r["iteration"].as_u64().unwrap())
+        .collect();
+    (records, at)
+}
+
 /// Two runs of one config wrote the same summary, curve and parameters.
 fn assert_same_outputs(a: &Path, b: &Path) {
     for f in ["summary.json", "curve.csv", "params.safetensors"] {
@@ -532,13 +544,8 @@ fn revive_every_checks_at_its_iterations_and_the_run_repeats_exactly() {
     train_ok(&cfg, &b);
     assert!(log.contains("iteration 8: segments per skill"), "{log}");
     assert!(log.contains("iteration 16: segments per skill"), "{log}");
-    let text = std::fs::read_to_string(a.join("summary.json")).unwrap();
-    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let records = summary["revived"].as_array().expect("revived");
-    let at: Vec<u64> = records
-        .iter()
-        .map(|r| r["iteration"].as_u64().unwrap())
-        .collect();
+    let (records, at) = revivals(&a);
+    let records = &records;
     assert_eq!(at, vec![8, 16], "{records:?}");
     let mut copied = 0;
     for r in records {
@@ -614,13 +621,8 @@ fn revive_grace_holds_fresh_copies_and_skips_the_last_checks() {
     let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
     train_ok(&cfg, &a);
     train_ok(&cfg, &b);
-    let text = std::fs::read_to_string(a.join("summary.json")).unwrap();
-    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let records = summary["revived"].as_array().expect("revived");
-    let at: Vec<u64> = records
-        .iter()
-        .map(|r| r["iteration"].as_u64().unwrap())
-        .collect();
+    let (records, at) = revivals(&a);
+    let records = &records;
     assert_eq!(at, vec![4, 8, 12, 16], "20 + 8 is past the 24 iterations");
     let copies = |r: &serde_json::Value| -> Vec<(u64, u64)> {
         serde_json::from_value(r["copies"].clone()).unwrap()
