@@ -316,7 +316,8 @@ pub struct TrainConfig {
     /// iterations on, so the next check frees one of them again, and copies
     /// made at the last checks end the run as duplicates, i.e. missed
     /// skills). 0 (the default, left out of the serialised config): off.
-    /// Not in the paper: docs/model.md, "Reviving unused skills".
+    /// It made teaching worse (more skills missed), so no spec but its probe
+    /// sets it. Not in the paper: docs/model.md, "Reviving unused skills".
     #[serde(skip_serializing_if = "is_zero_iterations")]
     pub revive_grace: u64,
     /// At this iteration (0: never), the inference network (the RNN and its
