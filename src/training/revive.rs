@@ -268,7 +268,7 @@ fn plan(
     let total: usize = uses.iter().sum();
     let unused = |k: &usize| is_unused(uses[*k], total, below);
     let (mut idle, mut used): (Vec<usize>, Vec<usize>) = (0..uses.len())
-        .filter(|&k| !(held[k] && is_unused(uses[k], total, below)))
+        .filter(|k| !(held[*k] && unused(k)))
         .partition(unused);
     if let Some(k) = extra {
         used.retain(|&j| j != k);
