@@ -320,6 +320,16 @@ pub struct TrainConfig {
     /// sets it. Not in the paper: docs/model.md, "Reviving unused skills".
     #[serde(skip_serializing_if = "is_zero_iterations")]
     pub revive_grace: u64,
+    /// With `revive_unused` or `revive_every`: the logit gap by which each
+    /// revived copy is tilted toward the far half of its source's segments
+    /// (2-means of their windows; the encoder's last layer gains a direction
+    /// that is +gap there and −gap at the near half), so the copy and its
+    /// source part at once instead of by the Gumbel noise alone (issue 19,
+    /// teaching: a copy still like its source 1,000 iterations on is freed
+    /// again). 0 (the default, left out of the serialised config): an exact
+    /// copy. Not in the paper: docs/model.md, "Directed splits".
+    #[serde(skip_serializing_if = "is_zero_share")]
+    pub revive_split: f64,
     /// At this iteration (0: never), the inference network (the RNN and its
     /// output layers, `rnn.*` and `out.*`) is drawn afresh while the skill
     /// library and the conditioning keep what they learned: does a
@@ -593,6 +603,20 @@ fn validate_phases(t: &TrainConfig) -> Result<(), ConfigError> {
             "acts only at train.revive_every checks: set revive_every, or 0 (off)",
         ));
     }
+    if !(0.0..=20.0).contains(&t.revive_split) {
+        return Err(bad(
+            "train.revive_split",
+            t.revive_split,
+            "is a logit gap: give a number in [0, 20], e.g. 2, or 0 (off)",
+        ));
+    }
+    if t.revive_split > 0.0 && !t.revive_unused && t.revive_every == 0 {
+        return Err(bad(
+            "train.revive_split",
+            t.revive_split,
+            "acts only at revival checks: set train.revive_every (or revive_unused with phases), or 0 (off)",
+        ));
+    }
     if t.revive_grace >= t.iterations {
         return Err(bad(
             "train.revive_grace",
@@ -711,6 +735,7 @@ impl Default for TrainConfig {
             revive_below: REVIVE_BELOW,
             revive_redundant: 0.0,
             revive_grace: 0,
+            revive_split: 0.0,
             reinit_inference: 0,
             t_eps_late: TEpsLate::default(),
             soft_stop_anneal: SoftStopAnneal::default(),
@@ -924,6 +949,7 @@ impl RunConfig {
         v["train"]["revive_below"] = serde_json::json!(self.train.revive_below);
         v["train"]["revive_redundant"] = serde_json::json!(self.train.revive_redundant);
         v["train"]["revive_grace"] = serde_json::json!(self.train.revive_grace);
+        v["train"]["revive_split"] = serde_json::json!(self.train.revive_split);
         v["train"]["reinit_inference"] = serde_json::json!(self.train.reinit_inference);
         v["train"]["t_eps_late"] =
             serde_json::to_value(self.train.t_eps_late).expect("TEpsLate serialises to JSON");
@@ -1500,6 +1526,27 @@ mod tests {
             .as_deref(),
             Some("train.revive_grace")
         );
+        assert_eq!(
+            field(|t| t.revive_split = 2.0).as_deref(),
+            Some("train.revive_split"),
+            "without a revival check it never acts"
+        );
+        for (gap, ok) in [
+            (2.0, true),
+            (20.0, true),
+            (-1.0, false),
+            (21.0, false),
+            (f64::NAN, false),
+        ] {
+            let mut c = RunConfig::preset("synthetic-1d").unwrap();
+            (c.train.revive_every, c.train.revive_split) = (1000, gap);
+            let res = c.validate().err().map(|e| e.field);
+            assert_eq!(
+                res.as_deref(),
+                (!ok).then_some("train.revive_split"),
+                "gap {gap}"
+            );
+        }
         let mut short = RunConfig::preset("synthetic-1d").unwrap();
         (short.train.revive_every, short.train.revive_grace) = (1000, 3000);
         short.shorten(300);
@@ -1541,6 +1588,7 @@ mod tests {
         assert!(plain["train"].get("revive_below").is_none());
         assert!(plain["train"].get("revive_redundant").is_none());
         assert!(plain["train"].get("revive_grace").is_none());
+        assert!(plain["train"].get("revive_split").is_none());
         assert!(plain.get("method").is_none() && plain.get("peers").is_none());
         let full = c.to_full_json();
         assert_eq!(full["method"], "skid");
@@ -1557,6 +1605,7 @@ mod tests {
         assert_eq!(full["train"]["revive_below"], 0.01);
         assert_eq!(full["train"]["revive_redundant"], 0.0);
         assert_eq!(full["train"]["revive_grace"], 0);
+        assert_eq!(full["train"]["revive_split"], 0.0);
         let back: RunConfig = serde_json::from_value(full).unwrap();
         assert_eq!(back, c);
         let mut on = c.clone();

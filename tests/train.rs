@@ -660,6 +660,51 @@ fn revive_grace_holds_fresh_copies_and_skips_the_last_checks() {
     assert!(stderr(&o).contains("train.revive_grace"), "{}", stderr(&o));
 }
 
+/// `train.revive_split`: every copy records how many of its source's segments
+/// it was tilted toward (logged), the tilt changes the run from the exact
+/// copies' at the same checks, and the run still repeats exactly.
+#[test]
+fn revive_split_tilts_each_copy_and_the_run_repeats_exactly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let with = |gap: f64| {
+        move |c: &mut serde_json::Value| {
+            c["train"]["revive_every"] = 4.into();
+            c["train"]["revive_redundant"] = 0.99.into();
+            if gap > 0.0 {
+                c["train"]["revive_split"] = gap.into();
+            }
+        }
+    };
+    let split = tiny_config(tmp.path(), with(2.0));
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let log = train_ok(&split, &a);
+    train_ok(&split, &b);
+    assert_same_outputs(&a, &b);
+    let (records, _) = revivals(&a);
+    let first = &records[0];
+    let copies = first["copies"].as_array().unwrap().len();
+    let far: Vec<u64> = serde_json::from_value(first["far"].clone()).unwrap();
+    assert!(copies > 0 && far.len() == copies, "{records:?}");
+    assert!(far.iter().any(|&n| n > 0), "no copy tilted: {records:?}");
+    assert!(log.contains("(split toward "), "{log}");
+    let plain_dir = tmp.path().join("plain");
+    std::fs::create_dir(&plain_dir).unwrap();
+    let plain = tiny_config(&plain_dir, with(0.0));
+    let c = tmp.path().join("c");
+    train_ok(&plain, &c);
+    let (plain_records, _) = revivals(&c);
+    assert_eq!(
+        plain_records[0]["copies"], first["copies"],
+        "same first check"
+    );
+    assert!(plain_records[0].get("far").is_none());
+    assert_ne!(
+        std::fs::read(a.join("params.safetensors")).unwrap(),
+        std::fs::read(c.join("params.safetensors")).unwrap(),
+        "the tilt changed nothing"
+    );
+}
+
 /// `train.reinit_inference` redraws the inference network once, at its
 /// iteration (logged), so the run parts from the one without; it still repeats
 /// exactly, and an iteration at or past the end is refused before training.

@@ -54,6 +54,54 @@ impl Skid {
     }
 }
 
+impl Skid {
+    /// Window [a, b] (fractions) of one trajectory `tau` (T × D, standardised
+    /// units) resampled to the library's L points, as the spatial transformer
+    /// gives it to the encoder (Sec. III-B).
+    pub fn window(&self, tau: &[f32], a: f32, b: f32) -> Vec<f32> {
+        let dims = self.dims();
+        let mut out = vec![0f32; dims.sub * dims.dim];
+        super::st::extract_f32(tau, a, b, dims, &mut out);
+        out
+    }
+
+    /// The encoder's last hidden layer (the 15 ELU units before the skill
+    /// logits) for each window of `windows` (L·D values each), from the
+    /// parameters of `store`: the logit of skill k is this times column k of
+    /// `enc.w3` plus `enc.b3[k]` (and the conditioning term).
+    pub fn encoder_hidden(&self, store: &ParamStore, windows: &[Vec<f32>]) -> Vec<Vec<f32>> {
+        let l = &self.layout;
+        let layer = |x: &[f32], lin: super::Lin| -> Vec<f32> {
+            let (w, b) = (&store.params[lin.w], &store.params[lin.b]);
+            (0..w.cols)
+                .map(|j| {
+                    let z =
+                        (0..w.rows).fold(b.data[j], |acc, i| acc + x[i] * w.data[i * w.cols + j]);
+                    super::fastmath::elu(z)
+                })
+                .collect()
+        };
+        windows
+            .iter()
+            .map(|x| layer(&layer(x, l.enc[0]), l.enc[1]))
+            .collect()
+    }
+
+    /// Adds `dw` (one entry per hidden unit) to slot `k`'s column of the
+    /// encoder's last weight and `db` to its bias in `store`: logit k gains
+    /// `h · dw + db` for hidden layer `h` ([`Skid::encoder_hidden`]).
+    pub fn tilt_logit(&self, store: &mut ParamStore, k: usize, dw: &[f32], db: f32) {
+        let l = &self.layout;
+        let s = self.cfg.skills;
+        let w = &mut store.params[l.enc[2].w];
+        assert_eq!(w.rows, dw.len(), "one entry per hidden unit");
+        for (r, d) in dw.iter().enumerate() {
+            w.data[r * s + k] += d;
+        }
+        store.params[l.enc[2].b].data[k] += db;
+    }
+}
+
 /// Applies `copies` to the parameter values of `store`.
 pub fn copy_in_store(store: &mut ParamStore, copies: &[SlotCopy]) {
     for c in copies {
@@ -105,5 +153,69 @@ mod tests {
         let e3 = values(&w[model.layout.enc[2].w]);
         let e2 = e3.len() / s;
         assert!((0..e2).all(|r| e3[r * s + 4] == e3[r * s + 1]));
+    }
+
+    /// `encoder_hidden` is the encoder's: its logits pick the skill the test
+    /// model picks for every first segment, and a tilt of slot k by
+    /// `tilt_logit` adds `h · dw + db` to logit k, so a large one moves every
+    /// pick to k.
+    #[test]
+    fn encoder_hidden_gives_the_logits_the_test_model_picks_by() {
+        use crate::model::{Priors, Sampling};
+        use rand::Rng;
+        let (rows, steps) = (64, crate::model::tests::STEPS);
+        let mut model = crate::model::tests::small_model(1, |_| {});
+        let mut rng = Pcg64::seed_from_u64(8);
+        let x: Vec<f32> = (0..rows * steps)
+            .map(|_| rng.gen_range(-1.0..1.0))
+            .collect();
+        let priors = Priors {
+            p_sigma: 0.1,
+            mu_d: 0.0,
+            sigma_d: 1.0,
+            vae_sigma: 0.02,
+        };
+        let dev = dfdx::prelude::Cpu::default();
+        let picks = |model: &Skid| -> Vec<(Vec<f32>, usize)> {
+            let w = model.tensors(&dev);
+            let pass = model.forward::<Pcg64>(&w, &x, &x, rows, Sampling::Eval, priors);
+            (0..rows)
+                .map(|r| {
+                    let s = pass.segments[0][r];
+                    let tau = &x[r * steps..(r + 1) * steps];
+                    (model.window(tau, s.a, s.b), s.skill)
+                })
+                .collect()
+        };
+        let before = picks(&model);
+        let windows: Vec<Vec<f32>> = before.iter().map(|(w, _)| w.clone()).collect();
+        let hidden = model.encoder_hidden(&model.store, &windows);
+        let (l, s) = (&model.layout, model.cfg.skills);
+        let (w3, b3) = (
+            &model.store.params[l.enc[2].w],
+            &model.store.params[l.enc[2].b],
+        );
+        for ((_, pick), h) in before.iter().zip(&hidden) {
+            let logit = |k: usize| {
+                h.iter()
+                    .enumerate()
+                    .fold(b3.data[k], |a, (i, v)| a + v * w3.data[i * s + k])
+            };
+            let best = (0..s).fold(0, |b, k| if logit(k) > logit(b) { k } else { b });
+            assert_eq!(
+                best,
+                *pick,
+                "logits {:?}",
+                (0..s).map(logit).collect::<Vec<_>>()
+            );
+        }
+        assert!(
+            before.iter().any(|(_, k)| *k != 2),
+            "slot 2 picked already everywhere"
+        );
+        let store = &mut model.store.clone();
+        model.tilt_logit(store, 2, &vec![0.0; hidden[0].len()], 1e3);
+        model.store = store.clone();
+        assert!(picks(&model).iter().all(|(_, k)| *k == 2));
     }
 }

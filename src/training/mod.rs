@@ -12,6 +12,7 @@ mod guard;
 pub(crate) mod outputs;
 pub mod reinit;
 pub mod revive;
+pub mod split;
 pub mod step;
 
 use std::path::Path;

@@ -14,7 +14,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Setup, State, RESTART_SCORE_ROWS};
+use super::{split, Setup, State, RESTART_SCORE_ROWS};
 use crate::evaluation::{self, Segmentation};
 use crate::model::slots::{copy_in_buffers, copy_in_store};
 
@@ -35,6 +35,10 @@ pub struct Revival {
     /// squared error its removal would add ([`removal_cost`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub removal_cost: Vec<f64>,
+    /// With `train.revive_split`: per copy, the source's segments in the far
+    /// cluster its logit was tilted toward (0: not tilted).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub far: Vec<usize>,
 }
 
 /// Whether `train.revive_every` (0: off) checks before the step after
@@ -94,6 +98,8 @@ pub fn revive_unused(
     };
     let extra = cheapest(&uses, t.revive_below, &removal, t.revive_redundant, &held);
     let copies = plan(&uses, &error, t.revive_below, extra, &held);
+    let library = (t.revive_split > 0.0).then(|| setup.model.library(&w));
+    let mut far = Vec::new();
     for &(to, from) in &copies {
         let entries = setup.model.slot_copies(from, to);
         copy_in_store(&mut state.params, &entries);
@@ -102,11 +108,27 @@ pub fn revive_unused(
         if let Some(avg) = &mut state.ema {
             copy_in_store(avg, &entries);
         }
+        if let Some(library) = &library {
+            far.push(split_copy(
+                setup,
+                state,
+                (&segs, &rows.x),
+                &library[from],
+                (to, from),
+            ));
+        }
     }
     // Said as `skid library` numbers skills and as the docs number phases, from 1.
     let said: Vec<String> = copies
         .iter()
-        .map(|(to, from)| format!("skill {} as a copy of skill {}", to + 1, from + 1))
+        .enumerate()
+        .map(|(i, (to, from))| {
+            let split = far
+                .get(i)
+                .map(|n| format!(" (split toward {n} of its segments)"))
+                .unwrap_or_default();
+            format!("skill {} as a copy of skill {}{split}", to + 1, from + 1)
+        })
         .collect();
     let when = match iteration {
         None => format!("start of phase {}", phase + 1),
@@ -133,7 +155,46 @@ pub fn revive_unused(
         copies,
         uses,
         removal_cost: removal,
+        far,
     }
+}
+
+/// `train.revive_split`: tilts copy `to`'s encoder logit (in the parameters
+/// and their average) toward the far cluster of `from`'s segment windows in
+/// `segs` of the trajectories `x` ([`split`]); `skill` is `from`'s decoded
+/// skill. Returns how many of `from`'s segments are in the far cluster (0:
+/// no tilt, e.g. a source with fewer than two segments).
+fn split_copy(
+    setup: &Setup,
+    state: &mut State,
+    (segs, x): (&[Segmentation], &[f32]),
+    skill: &[f32],
+    (to, from): (usize, usize),
+) -> usize {
+    let model = &setup.model;
+    let windows: Vec<Vec<f32>> = segs
+        .iter()
+        .enumerate()
+        .flat_map(|(r, seg)| {
+            let row = seg.canvas.len();
+            let tau = &x[r * row..(r + 1) * row];
+            seg.segments
+                .iter()
+                .filter(move |s| s.2 == from)
+                .map(move |&(a, b, _)| model.window(tau, a, b))
+        })
+        .collect();
+    let member = split::far_cluster(&windows, skill);
+    let gap = setup.cfg.train.revive_split;
+    let hidden = model.encoder_hidden(&state.params, &windows);
+    let Some((dw, db)) = split::tilt(&hidden, &member, gap) else {
+        return 0;
+    };
+    model.tilt_logit(&mut state.params, to, &dw, db);
+    if let Some(avg) = &mut state.ema {
+        model.tilt_logit(avg, to, &dw, db);
+    }
+    member.iter().filter(|&&m| m).count()
 }
 
 /// Per slot: how many segments use it, and the squared error of the canvas
@@ -314,6 +375,7 @@ mod tests {
             copies,
             uses: Vec::new(),
             removal_cost: Vec::new(),
+            far: Vec::new(),
         };
         // Copies at 1000 (slot 3 <- 1) and 2000 (slot 0 <- 2); a phase change copied 4 <- 5.
         let revived = [
