@@ -20,26 +20,20 @@ const ROUNDS: usize = 10;
 /// over squared distance, centres started at `skill` and at the window
 /// farthest from it; ties go to the near cluster). Deterministic.
 pub fn far_cluster(windows: &[Vec<f32>], skill: &[f32]) -> Vec<bool> {
-    let dist = |a: &[f32], b: &[f32]| -> f64 {
-        a.iter()
-            .zip(b)
-            .map(|(x, y)| (*x as f64 - *y as f64).powi(2))
-            .sum()
+    let d = |w: &[f32], c: &[f64]| -> f64 {
+        w.iter().zip(c).map(|(x, y)| (*x as f64 - y).powi(2)).sum()
     };
+    let mut near: Vec<f64> = skill.iter().map(|&v| v as f64).collect();
     let Some(worst) = (0..windows.len()).max_by(|&i, &j| {
-        dist(&windows[i], skill)
-            .total_cmp(&dist(&windows[j], skill))
+        d(&windows[i], &near)
+            .total_cmp(&d(&windows[j], &near))
             .then(j.cmp(&i))
     }) else {
         return Vec::new();
     };
-    let mut near: Vec<f64> = skill.iter().map(|&v| v as f64).collect();
     let mut far: Vec<f64> = windows[worst].iter().map(|&v| v as f64).collect();
     let mut member = vec![false; windows.len()];
     for _ in 0..ROUNDS {
-        let d = |w: &[f32], c: &[f64]| -> f64 {
-            w.iter().zip(c).map(|(x, y)| (*x as f64 - y).powi(2)).sum()
-        };
         member = windows.iter().map(|w| d(w, &far) < d(w, &near)).collect();
         let mean = |pick: bool| mean_of(windows, &member, pick);
         match (mean(false), mean(true)) {
