@@ -7,34 +7,42 @@
 //! posterior holds the right cuts and its mean does not.
 //! Prints one markdown row per setting: K, boundary F1 (±5), rest-aware F1,
 //! segment-count accuracy, label accuracy, missed skills, test LL.
-//! Run: `cargo run --release --example search_cuts -- RUN_DIR [K] [PARAMS_FILE]`
+//! With COST (nats per segment, `model.search_cost`) a third row scores the
+//! same K draws by log p(tau | z) − COST × segments.
+//! Run: `cargo run --release --example search_cuts -- RUN_DIR [K] [PARAMS_FILE] [COST]`
 //! (K defaults to 16; the draws are seeded, so a rerun prints the same).
 
 use std::path::Path;
 
 use skid::apply::load::TrainedRun;
-use skid::evaluation::{self, Segmentation};
+use skid::evaluation::{self, Search, Segmentation};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let dir = args
         .get(1)
-        .ok_or("usage: search_cuts RUN_DIR [K] [PARAMS_FILE]")?;
+        .ok_or("usage: search_cuts RUN_DIR [K] [PARAMS_FILE] [COST]")?;
     let k: usize = args.get(2).map_or(Ok(16), |s| s.parse())?;
     let file = args.get(3).map_or("params.safetensors", String::as_str);
+    let cost: Option<f64> = args.get(4).map(|s| s.parse()).transpose()?;
     let run = TrainedRun::open_with(Path::new(dir), file)?;
     println!("| K | boundary F1 | rest-aware F1 | segment-count accuracy | label accuracy | missed | test LL |");
     println!("|---|---|---|---|---|---|---|");
-    for samples in [0, k] {
+    let mut settings = vec![Search::best_fit(0), Search::best_fit(k)];
+    settings.extend(cost.map(|c| Search::priced(k, c)));
+    for search in settings {
         let segs = evaluation::segment_all_search(
             &run.model,
             &run.weights,
             &run.test,
             run.priors(),
-            samples,
-            evaluation::SEARCH_SEED,
+            search,
         );
-        println!("| {samples} | {} |", row(&run, segs));
+        let name = match search.segment_cost {
+            0.0 => format!("{}", search.samples),
+            c => format!("{} (price {c})", search.samples),
+        };
+        println!("| {name} | {} |", row(&run, segs));
     }
     Ok(())
 }

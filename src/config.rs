@@ -96,6 +96,14 @@ pub struct ModelConfig {
     /// docs/model.md, "Posterior search".
     #[serde(skip_serializing_if = "is_zero_draws")]
     pub search: usize,
+    /// Price per segment of the posterior search (not the paper's): the
+    /// search keeps the candidate with the highest log p(tau | z) − lambda N
+    /// (N its segments) instead of the highest log p(tau | z), the geometric
+    /// prior that `train.segment_cost` puts on the count in training. 0 (the
+    /// default, left out of the serialised config): the best fit alone.
+    /// docs/model.md, "Posterior search".
+    #[serde(skip_serializing_if = "is_zero")]
+    pub search_cost: f64,
 }
 
 fn is_zero_draws(v: &usize) -> bool {
@@ -202,6 +210,7 @@ impl Default for ModelConfig {
             preprocess: Preprocess::MeanVelocity,
             soft_stop: 0.0,
             search: 0,
+            search_cost: 0.0,
         }
     }
 }
@@ -959,6 +968,7 @@ impl RunConfig {
             serde_json::to_value(self.model.preprocess).expect("Preprocess serialises to JSON");
         v["model"]["soft_stop"] = serde_json::json!(self.model.soft_stop);
         v["model"]["search"] = serde_json::json!(self.model.search);
+        v["model"]["search_cost"] = serde_json::json!(self.model.search_cost);
         v["train"]["segment_cost"] = serde_json::json!(self.train.segment_cost);
         v["train"]["soft_stop_anneal"] = serde_json::to_value(self.train.soft_stop_anneal)
             .expect("SoftStopAnneal serialises to JSON");
@@ -1069,6 +1079,20 @@ impl RunConfig {
                 "model.search",
                 m.search,
                 "draws of z_d per test trajectory must be at most 4096 (each is a full test pass; 64 finds what 256 does on teaching)",
+            ));
+        }
+        if !(m.search_cost.is_finite() && m.search_cost >= 0.0) {
+            return Err(bad(
+                "model.search_cost",
+                m.search_cost,
+                "the search's price per segment is in nats and must be finite and >= 0 (e.g. train.segment_cost's value; 0 = the best fit alone)",
+            ));
+        }
+        if m.search_cost > 0.0 && m.search == 0 {
+            return Err(bad(
+                "model.search_cost",
+                m.search_cost,
+                "a price per segment needs the posterior search: set model.search (e.g. 64), or leave model.search_cost out",
             ));
         }
         if !(t.segment_cost.is_finite() && t.segment_cost >= 0.0) {
@@ -1343,6 +1367,20 @@ mod tests {
         assert!(serde_json::to_string(&c).unwrap().contains("\"search\":64"));
         c.model.search = 5000;
         assert_eq!(c.validate().unwrap_err().field, "model.search");
+        // Its price per segment: left out at 0, needs the search, finite and >= 0.
+        c.model.search = 0;
+        assert!(!serde_json::to_string(&c).unwrap().contains("search_cost"));
+        c.model.search_cost = 300.0;
+        assert_eq!(c.validate().unwrap_err().field, "model.search_cost");
+        c.model.search = 64;
+        c.validate().unwrap();
+        assert!(serde_json::to_string(&c)
+            .unwrap()
+            .contains("\"search_cost\":300.0"));
+        for v in [-1.0, f64::NAN, f64::INFINITY] {
+            c.model.search_cost = v;
+            assert_eq!(c.validate().unwrap_err().field, "model.search_cost");
+        }
     }
 
     /// `train.soft_stop_anneal`: off and left out of the job id by default;

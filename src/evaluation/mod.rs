@@ -166,7 +166,40 @@ pub const SEARCH_SEED: u64 = 19;
 pub fn segment_test(model: &Skid, w: &[C2], inputs: &Inputs, priors: Priors) -> Vec<Segmentation> {
     match model.cfg.search {
         0 => segment_all(model, w, inputs, priors),
-        k => segment_all_search(model, w, inputs, priors, k, SEARCH_SEED),
+        k => segment_all_search(
+            model,
+            w,
+            inputs,
+            priors,
+            Search::priced(k, model.cfg.search_cost),
+        ),
+    }
+}
+
+/// How the posterior search draws and scores (`model.search`, `model.search_cost`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Search {
+    /// Draws of z_d per trajectory beside the mean.
+    pub samples: usize,
+    /// Seed of chunk 0's draws.
+    pub seed: u64,
+    /// Nats per segment subtracted from log p(tau | z) (0: the best fit alone).
+    pub segment_cost: f64,
+}
+
+impl Search {
+    /// `samples` draws with [`SEARCH_SEED`], scored by the fit alone.
+    pub fn best_fit(samples: usize) -> Self {
+        Self::priced(samples, 0.0)
+    }
+
+    /// `samples` draws with [`SEARCH_SEED`], each segment priced `segment_cost` nats.
+    pub fn priced(samples: usize, segment_cost: f64) -> Self {
+        Self {
+            samples,
+            seed: SEARCH_SEED,
+            segment_cost,
+        }
     }
 }
 
@@ -174,26 +207,31 @@ pub fn segment_test(model: &Skid, w: &[C2], inputs: &Inputs, priors: Priors) -> 
 /// "Posterior search"): each trajectory is segmented by the test model
 /// (`z_d` at its mean) and by `samples` more passes that draw `z_d` from
 /// q(z_d) (`Sampling::Search`), and keeps the segmentation whose canvas is
-/// closest to it (least squared error, the highest log p(tau | z)). The draws
-/// of chunk c come from `Pcg64::seed_from_u64(seed + c)`, so the result does not
-/// depend on threads. `samples = 0` is [`segment_all`].
+/// closest to it (least squared error, the highest log p(tau | z)), or with
+/// a price per segment the highest log p(tau | z) − lambda N. The draws of
+/// chunk c come from `Pcg64::seed_from_u64(seed + c)`, so the result does
+/// not depend on threads. `samples = 0` is [`segment_all`].
 pub fn segment_all_search(
     model: &Skid,
     w: &[C2],
     inputs: &Inputs,
     priors: Priors,
-    samples: usize,
-    seed: u64,
+    search: Search,
 ) -> Vec<Segmentation> {
     let row = inputs.steps * inputs.dim;
+    // lambda nats are 2 sigma^2 lambda in squared error: -log p = SE / (2 sigma^2) + const.
+    let per_segment = 2.0 * priors.p_sigma * priors.p_sigma * search.segment_cost;
+    let score = |x: &[f32], s: &Segmentation| {
+        squared_error(x, &s.canvas) + per_segment * s.segments.len() as f64
+    };
     let mut out = Vec::with_capacity(inputs.n);
     for (c, start) in (0..inputs.n).step_by(CHUNK).enumerate() {
         let idx: Vec<usize> = (start..(start + CHUNK).min(inputs.n)).collect();
         let (x, p) = inputs.gather(&idx);
         let pass = model.forward::<Pcg64>(w, &x, &p, idx.len(), Sampling::Eval, priors);
         let mut best = pass_segmentations(&pass, idx.len(), row);
-        let mut rng = Pcg64::seed_from_u64(seed.wrapping_add(c as u64));
-        for _ in 0..samples {
+        let mut rng = Pcg64::seed_from_u64(search.seed.wrapping_add(c as u64));
+        for _ in 0..search.samples {
             let sampling = Sampling::Search { rng: &mut rng };
             let pass = model.forward(w, &x, &p, idx.len(), sampling, priors);
             for (r, cand) in pass_segmentations(&pass, idx.len(), row)
@@ -201,7 +239,7 @@ pub fn segment_all_search(
                 .enumerate()
             {
                 let xr = &x[r * row..(r + 1) * row];
-                if squared_error(xr, &cand.canvas) < squared_error(xr, &best[r].canvas) {
+                if score(xr, &cand) < score(xr, &best[r]) {
                     best[r] = cand;
                 }
             }
@@ -411,14 +449,26 @@ mod tests {
         (skid, w, inputs, priors)
     }
 
+    /// The search with `samples` draws from `seed`, scored by the fit alone.
+    fn fit(samples: usize, seed: u64) -> Search {
+        Search {
+            samples,
+            seed,
+            segment_cost: 0.0,
+        }
+    }
+
     #[test]
     fn posterior_search_keeps_the_best_fit_and_repeats_with_its_seed() {
         let n = CHUNK + 40;
         let (skid, w, inputs, priors) = setup(n);
         let eval = segment_all(&skid, &w, &inputs, priors);
         // No draws: the test model's segmentation itself.
-        assert_eq!(segment_all_search(&skid, &w, &inputs, priors, 0, 1), eval);
-        let search = segment_all_search(&skid, &w, &inputs, priors, 8, 1);
+        assert_eq!(
+            segment_all_search(&skid, &w, &inputs, priors, fit(0, 1)),
+            eval
+        );
+        let search = segment_all_search(&skid, &w, &inputs, priors, fit(8, 1));
         assert_eq!(search.len(), n);
         let row = STEPS;
         let err = |s: &Segmentation, i: usize| {
@@ -431,8 +481,46 @@ mod tests {
         assert!((0..n).all(|i| err(&search[i], i) <= err(&eval[i], i)));
         assert!(better.iter().any(|&i| i < CHUNK) && better.iter().any(|&i| i >= CHUNK));
         // The same seed repeats to the bit; another seed draws other cuts.
-        assert_eq!(segment_all_search(&skid, &w, &inputs, priors, 8, 1), search);
-        assert_ne!(segment_all_search(&skid, &w, &inputs, priors, 8, 2), search);
+        assert_eq!(
+            segment_all_search(&skid, &w, &inputs, priors, fit(8, 1)),
+            search
+        );
+        assert_ne!(
+            segment_all_search(&skid, &w, &inputs, priors, fit(8, 2)),
+            search
+        );
+    }
+
+    /// `model.search_cost`: among the same candidates the priced search keeps
+    /// the least SE + 2 sigma^2 lambda N, so it fits no better than the best
+    /// fit, scores no worse in its own terms, and at a high price keeps fewer
+    /// segments.
+    #[test]
+    fn a_price_per_segment_trades_fit_for_fewer_segments() {
+        let n = 60;
+        let (skid, w, inputs, priors) = setup(n);
+        let best = segment_all_search(&skid, &w, &inputs, priors, fit(8, 1));
+        let lambda = 1.0e4;
+        let priced = Search {
+            segment_cost: lambda,
+            ..fit(8, 1)
+        };
+        let cheap = segment_all_search(&skid, &w, &inputs, priors, priced);
+        let row = STEPS;
+        let per = 2.0 * priors.p_sigma * priors.p_sigma * lambda;
+        let err = |s: &Segmentation, i: usize| {
+            squared_error(&inputs.x[i * row..(i + 1) * row], &s.canvas)
+        };
+        let score = |s: &Segmentation, i: usize| err(s, i) + per * s.segments.len() as f64;
+        assert!((0..n).all(|i| err(&best[i], i) <= err(&cheap[i], i)));
+        assert!((0..n).all(|i| score(&cheap[i], i) <= score(&best[i], i)));
+        let count = |v: &[Segmentation]| v.iter().map(|s| s.segments.len()).sum::<usize>();
+        assert!(
+            count(&cheap) < count(&best),
+            "{} vs {}",
+            count(&cheap),
+            count(&best)
+        );
     }
 
     /// `model.search` switches the test model between the two: off it is the
@@ -443,7 +531,7 @@ mod tests {
         let mean = segment_all(&skid, &w, &inputs, priors);
         assert_eq!(segment_test(&skid, &w, &inputs, priors), mean);
         skid.cfg.search = 8;
-        let search = segment_all_search(&skid, &w, &inputs, priors, 8, SEARCH_SEED);
+        let search = segment_all_search(&skid, &w, &inputs, priors, Search::best_fit(8));
         assert_ne!(search, mean);
         assert_eq!(segment_test(&skid, &w, &inputs, priors), search);
     }

@@ -14,7 +14,7 @@ fn err(text: &[u8]) -> String {
 /// (what is wrong, spec text, expected "file:line:col: `key`", a phrase of the fix).
 pub(crate) const MALFORMED: &[(&str, &str, &str, &str)] = &[
     ("unknown top-level key", "dataset: synthetic-1d\nseeds: 3\nsedes: 3\n", "bad.yaml:3:1: `sedes`", "a spec has only `description`, `dataset`"),
-    ("unknown key at depth 2", "dataset: synthetic-1d\nseeds: 3\nmodel:\n  skils: 4\n", "bad.yaml:4:3: `model.skils`", "`model` has `conditioning`, `hidden`, `linear`, `n_max`, `preprocess`, `search`, `skill_sample`, `skills`, `soft_stop`"),
+    ("unknown key at depth 2", "dataset: synthetic-1d\nseeds: 3\nmodel:\n  skils: 4\n", "bad.yaml:4:3: `model.skils`", "`model` has `conditioning`, `hidden`, `linear`, `n_max`, `preprocess`, `search`, `search_cost`, `skill_sample`, `skills`, `soft_stop`"),
     ("unknown key at depth 3", "dataset: synthetic-1d\nseeds: 3\ntrain:\n  c_d: {start: 0, stop: 2}\n", "bad.yaml:4:19: `train.c_d.stop`", "`train.c_d` has `end`, `iterations`, `start`"),
     ("unknown key at depth 3 (data)", "dataset: synthetic-1d\nseeds: 3\ndata:\n  source:\n    goal_nose: 0.1\n", "bad.yaml:5:5: `data.source.goal_nose`", "has `augmentation_std`"),
     ("string for an integer", "dataset: synthetic-1d\nseeds: 3\nmodel: {skills: six}\n", "bad.yaml:3:17: `model.skills`", "expected a non-negative integer, found a string"),
