@@ -875,6 +875,24 @@ pub struct ConfigError {
     pub fix: String,
 }
 
+/// A price per segment in nats (`train.segment_cost`, `model.search_cost`):
+/// finite and >= 0, and above 0 only where what it prices is on (`needed`).
+fn check_price(
+    field: &str,
+    value: f64,
+    range_fix: &str,
+    needed: bool,
+    needs_fix: &str,
+) -> Result<(), ConfigError> {
+    if !(value.is_finite() && value >= 0.0) {
+        return Err(bad(field, value, range_fix));
+    }
+    if value > 0.0 && !needed {
+        return Err(bad(field, value, needs_fix));
+    }
+    Ok(())
+}
+
 fn bad(field: &str, value: impl std::fmt::Display, fix: &str) -> ConfigError {
     ConfigError {
         field: field.into(),
@@ -1081,34 +1099,20 @@ impl RunConfig {
                 "draws of z_d per test trajectory must be at most 4096 (each is a full test pass; 64 finds what 256 does on teaching)",
             ));
         }
-        if !(m.search_cost.is_finite() && m.search_cost >= 0.0) {
-            return Err(bad(
-                "model.search_cost",
-                m.search_cost,
-                "the search's price per segment is in nats and must be finite and >= 0 (e.g. train.segment_cost's value; 0 = the best fit alone)",
-            ));
-        }
-        if m.search_cost > 0.0 && m.search == 0 {
-            return Err(bad(
-                "model.search_cost",
-                m.search_cost,
-                "a price per segment needs the posterior search: set model.search (e.g. 64), or leave model.search_cost out",
-            ));
-        }
-        if !(t.segment_cost.is_finite() && t.segment_cost >= 0.0) {
-            return Err(bad(
-                "train.segment_cost",
-                t.segment_cost,
-                "must be a finite number >= 0 (nats per segment; 0 = none)",
-            ));
-        }
-        if t.segment_cost > 0.0 && m.soft_stop == 0.0 {
-            return Err(bad(
-                "train.segment_cost",
-                t.segment_cost,
-                "a cost per segment needs the soft stop (model.soft_stop > 0, e.g. 0.05): with the hard stop the count has no gradient",
-            ));
-        }
+        check_price(
+            "model.search_cost",
+            m.search_cost,
+            "the search's price per segment is in nats and must be finite and >= 0 (e.g. train.segment_cost's value; 0 = the best fit alone)",
+            m.search > 0,
+            "a price per segment needs the posterior search: set model.search (e.g. 64), or leave model.search_cost out",
+        )?;
+        check_price(
+            "train.segment_cost",
+            t.segment_cost,
+            "must be a finite number >= 0 (nats per segment; 0 = none)",
+            m.soft_stop > 0.0,
+            "a cost per segment needs the soft stop (model.soft_stop > 0, e.g. 0.05): with the hard stop the count has no gradient",
+        )?;
         validate_soft_stop_anneal(t, m.soft_stop)?;
         if t.iterations == 0 {
             return Err(bad(
