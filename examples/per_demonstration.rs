@@ -1,0 +1,95 @@
+//! Which demonstrations are cut wrong? (issue 19, teaching's held-out split.)
+//! Reopens a run, segments its test set as every stored metric does (the test
+//! model, with the spec's posterior search), and groups the test trajectories
+//! by the demonstration they were augmented from (the test set's layout in
+//! `data::teaching`: block by box count, bases in turn).
+//! Prints one row per demonstration, worst first: its true segment count, how
+//! many of its augmentations are counted right, the predicted counts, and the
+//! median step of the first extra or missing cut. If a few demonstrations
+//! hold all the miscounted trajectories, the gap is theirs (what makes them
+//! unlike the training demonstrations), not spread over the test set.
+//! Run: `cargo run --release --example per_demonstration -- RUN_DIR [PARAMS_FILE]`.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use skid::apply::load::TrainedRun;
+use skid::data::DataSource;
+use skid::evaluation;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let dir = args
+        .get(1)
+        .ok_or("usage: per_demonstration RUN_DIR [PARAMS_FILE]")?;
+    let file = args.get(2).map_or("params.safetensors", String::as_str);
+    let run = TrainedRun::open_with(Path::new(dir), file)?;
+    let DataSource::TeachingStandin(teach) = &run.cfg.data.source else {
+        return Err("per_demonstration reads the teaching stand-in's test layout".into());
+    };
+    let segs = run.segment_inputs(&run.test);
+    let counts = teach.boxes.len();
+    let demos = match teach.test_demonstrations {
+        0 => teach.demonstrations,
+        n => n,
+    };
+    // Test trajectory j of count block c is augmented from base j mod (bases of c),
+    // demonstration c + counts · base (`data::teaching`, `resample::augmented`).
+    // demonstration -> (goals, true segments, predicted counts, first cut off the truth).
+    let mut groups: BTreeMap<usize, (Vec<usize>, usize, Vec<usize>, Vec<usize>)> = BTreeMap::new();
+    for (i, (traj, seg)) in run.data.test.iter().zip(&segs).enumerate() {
+        let truth = traj
+            .truth
+            .as_ref()
+            .ok_or("the test set has no ground truth")?;
+        let c = i / teach.test_per_count;
+        let bases = (demos - c).div_ceil(counts);
+        let demo = c + counts * ((i % teach.test_per_count) % bases);
+        let g = groups.entry(demo).or_insert((
+            truth.goals.clone(),
+            truth.boundaries.len() + 1,
+            Vec::new(),
+            Vec::new(),
+        ));
+        g.2.push(seg.segments.len());
+        let cuts = evaluation::boundaries(seg, run.data.steps);
+        if cuts.len() != truth.boundaries.len() {
+            // The first predicted cut with no true boundary within 10 steps.
+            if let Some(&c) = cuts.iter().find(|&&c| {
+                truth
+                    .boundaries
+                    .iter()
+                    .all(|&b| (b as f64 - c).abs() > 10.0)
+            }) {
+                g.3.push(c.round() as usize);
+            }
+        }
+    }
+    let mut rows: Vec<_> = groups.into_iter().collect();
+    let right = |(_, (_, n, counts, _)): &(usize, (Vec<usize>, usize, Vec<usize>, Vec<usize>))| {
+        counts.iter().filter(|&&k| k == *n).count() as f64 / counts.len() as f64
+    };
+    rows.sort_by(|a, b| right(a).total_cmp(&right(b)).then(a.0.cmp(&b.0)));
+    println!("| held-out demonstration | goals | true segments | trajectories | counted right | predicted counts (n: trajectories) | median extra cut (step) |");
+    println!("|---|---|---|---|---|---|---|");
+    for row in &rows {
+        let (demo, (goals, n, counts, extra)) = row;
+        let mut hist: BTreeMap<usize, usize> = BTreeMap::new();
+        for &k in counts {
+            *hist.entry(k).or_default() += 1;
+        }
+        let hist: Vec<String> = hist.iter().map(|(k, m)| format!("{k}: {m}")).collect();
+        let mut extra = extra.clone();
+        extra.sort_unstable();
+        let median = extra
+            .get(extra.len() / 2)
+            .map_or("-".into(), |c| c.to_string());
+        println!(
+            "| {demo} | {goals:?} | {n} | {} | {:.2} | {} | {median} |",
+            counts.len(),
+            right(row),
+            hist.join(", ")
+        );
+    }
+    Ok(())
+}
