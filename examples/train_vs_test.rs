@@ -18,7 +18,7 @@ use skid::model::Sampling;
 const TRAIN_ROWS: usize = 1_000;
 
 fn main() -> anyhow::Result<()> {
-    println!("run | split | trajectories | test-model LL | F1 ±5 | rest-aware F1 | segment-count acc. | label acc.");
+    println!("run | split | trajectories | test-model LL | F1 ±5 | rest-aware F1 | segment-count acc. | label acc. | missed skills");
     for dir in std::env::args().skip(1).map(PathBuf::from) {
         let run = TrainedRun::open(&dir)?;
         let n = run.data.train.len();
@@ -59,13 +59,14 @@ fn main() -> anyhow::Result<()> {
             let m = &eval.metrics;
             let f = |v: Option<f64>| v.map_or("-".into(), |x| format!("{x:.3}"));
             println!(
-                "{name} | {split} | {} | {:.1} | {} | {} | {} | {}",
+                "{name} | {split} | {} | {:.1} | {} | {} | {} | {} | {}",
                 data.test.len(),
                 m.test_ll,
                 f(m.boundary_f1),
                 f(rest),
                 f(m.segment_accuracy),
-                f(m.label_accuracy)
+                f(m.label_accuracy),
+                m.missed_skills.map_or("-".into(), |v| v.to_string())
             );
         }
     }
