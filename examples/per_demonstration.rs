@@ -35,8 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     // Test trajectory j of count block c is augmented from base j mod (bases of c),
     // demonstration c + counts · base (`data::teaching`, `resample::augmented`).
-    // demonstration -> (goals, true segments, predicted counts, first cut off the truth).
-    let mut groups: BTreeMap<usize, (Vec<usize>, usize, Vec<usize>, Vec<usize>)> = BTreeMap::new();
+    let mut groups: BTreeMap<usize, Demo> = BTreeMap::new();
     for (i, (traj, seg)) in run.data.test.iter().zip(&segs).enumerate() {
         let truth = traj
             .truth
@@ -45,13 +44,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let c = i / teach.test_per_count;
         let bases = (demos - c).div_ceil(counts);
         let demo = c + counts * ((i % teach.test_per_count) % bases);
-        let g = groups.entry(demo).or_insert((
-            truth.goals.clone(),
-            truth.boundaries.len() + 1,
-            Vec::new(),
-            Vec::new(),
-        ));
-        g.2.push(seg.segments.len());
+        let g = groups.entry(demo).or_insert_with(|| Demo {
+            goals: truth.goals.clone(),
+            segments: truth.boundaries.len() + 1,
+            counts: Vec::new(),
+            extra: Vec::new(),
+        });
+        g.counts.push(seg.segments.len());
         let cuts = evaluation::boundaries(seg, run.data.steps);
         if cuts.len() != truth.boundaries.len() {
             // The first predicted cut with no true boundary within 10 steps.
@@ -61,35 +60,52 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .iter()
                     .all(|&b| (b as f64 - c).abs() > 10.0)
             }) {
-                g.3.push(c.round() as usize);
+                g.extra.push(c.round() as usize);
             }
         }
     }
     let mut rows: Vec<_> = groups.into_iter().collect();
-    let right = |(_, (_, n, counts, _)): &(usize, (Vec<usize>, usize, Vec<usize>, Vec<usize>))| {
-        counts.iter().filter(|&&k| k == *n).count() as f64 / counts.len() as f64
-    };
-    rows.sort_by(|a, b| right(a).total_cmp(&right(b)).then(a.0.cmp(&b.0)));
+    rows.sort_by(|a, b| a.1.right().total_cmp(&b.1.right()).then(a.0.cmp(&b.0)));
     println!("| held-out demonstration | goals | true segments | trajectories | counted right | predicted counts (n: trajectories) | median extra cut (step) |");
     println!("|---|---|---|---|---|---|---|");
-    for row in &rows {
-        let (demo, (goals, n, counts, extra)) = row;
+    for (demo, d) in &rows {
         let mut hist: BTreeMap<usize, usize> = BTreeMap::new();
-        for &k in counts {
+        for &k in &d.counts {
             *hist.entry(k).or_default() += 1;
         }
         let hist: Vec<String> = hist.iter().map(|(k, m)| format!("{k}: {m}")).collect();
-        let mut extra = extra.clone();
+        let mut extra = d.extra.clone();
         extra.sort_unstable();
         let median = extra
             .get(extra.len() / 2)
             .map_or("-".into(), |c| c.to_string());
         println!(
-            "| {demo} | {goals:?} | {n} | {} | {:.2} | {} | {median} |",
-            counts.len(),
-            right(row),
+            "| {demo} | {:?} | {} | {} | {:.2} | {} | {median} |",
+            d.goals,
+            d.segments,
+            d.counts.len(),
+            d.right(),
             hist.join(", ")
         );
     }
     Ok(())
+}
+
+/// One held-out demonstration's augmentations in the test set.
+struct Demo {
+    goals: Vec<usize>,
+    /// True segment count.
+    segments: usize,
+    /// Predicted segment count of each augmentation.
+    counts: Vec<usize>,
+    /// Per miscounted augmentation, its first cut with no true boundary within 10 steps.
+    extra: Vec<usize>,
+}
+
+impl Demo {
+    /// Share of the augmentations cut into the true number of segments.
+    fn right(&self) -> f64 {
+        let right = self.counts.iter().filter(|&&k| k == self.segments).count();
+        right as f64 / self.counts.len() as f64
+    }
 }
