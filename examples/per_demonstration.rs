@@ -1,8 +1,8 @@
 //! Which demonstrations are cut wrong? (issue 19, teaching's held-out split.)
 //! Reopens a run, segments its test set as every stored metric does (the test
 //! model, with the spec's posterior search), and groups the test trajectories
-//! by the demonstration they were augmented from (the test set's layout in
-//! `data::teaching`: block by box count, bases in turn).
+//! by the demonstration they were augmented from
+//! (`data::teaching::test_demonstration`).
 //! Prints one row per demonstration, worst first: its true segment count, how
 //! many of its augmentations are counted right, the predicted counts, and the
 //! median step of the first extra or missing cut. If a few demonstrations
@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use skid::apply::load::TrainedRun;
-use skid::data::DataSource;
+use skid::data::{teaching, DataSource};
 use skid::evaluation;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -28,22 +28,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Err("per_demonstration reads the teaching stand-in's test layout".into());
     };
     let segs = run.segment_inputs(&run.test);
-    let counts = teach.boxes.len();
-    let demos = match teach.test_demonstrations {
-        0 => teach.demonstrations,
-        n => n,
-    };
-    // Test trajectory j of count block c is augmented from base j mod (bases of c),
-    // demonstration c + counts · base (`data::teaching`, `resample::augmented`).
     let mut groups: BTreeMap<usize, Demo> = BTreeMap::new();
     for (i, (traj, seg)) in run.data.test.iter().zip(&segs).enumerate() {
         let truth = traj
             .truth
             .as_ref()
             .ok_or("the test set has no ground truth")?;
-        let c = i / teach.test_per_count;
-        let bases = (demos - c).div_ceil(counts);
-        let demo = c + counts * ((i % teach.test_per_count) % bases);
+        let demo = teaching::test_demonstration(teach, i);
         let g = groups.entry(demo).or_insert_with(|| Demo {
             goals: truth.goals.clone(),
             segments: truth.boundaries.len() + 1,

@@ -50,7 +50,7 @@ log() { echo "faults: $*" >&2; }
 # One hash over every stored file of a results folder except job.yaml (the
 # only file that may differ: wall time, host), SHA256SUMS included.
 digest() {
-  (cd "$1" && find . -type f ! -name job.yaml ! -name '.*' ! -name runs.csv ! -name curves.csv -print0 |
+  (cd "$1" && find . -type f ! -name job.yaml ! -name '.*' ! -name runs.csv ! -name curves.csv ! -name curves.csv.gz -print0 |
     sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16)
 }
 

@@ -102,7 +102,9 @@ fn run_collect_and_verify_then_a_rerun_runs_nothing() {
     let runs = fs::read_to_string(results.join("smoke/runs.csv")).unwrap();
     assert_eq!(runs.lines().count(), 1 + 3);
     assert!(runs.starts_with("job_id,seed_index,seed,"), "{runs}");
-    let curves = fs::read_to_string(results.join("smoke/curves.csv")).unwrap();
+    let gz = fs::read(results.join("smoke/curves.csv.gz")).unwrap();
+    let curves = String::from_utf8(skid::harness::gzip::decompress(&gz).unwrap()).unwrap();
+    assert!(!results.join("smoke/curves.csv").exists(), "only the gzip");
     assert_eq!(curves.lines().count(), 1 + 3 * 4, "4 evaluations per job");
     let v = ok(skid(&["verify"], &results));
     assert!(String::from_utf8_lossy(&v.stdout).contains("files match"));

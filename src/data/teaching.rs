@@ -124,6 +124,22 @@ pub fn generate_teaching(cfg: &DataConfig, teach: &TeachingConfig) -> Dataset {
     }
 }
 
+/// The demonstration test trajectory `j` of [`generate_teaching`] is augmented
+/// from: the test set is one block of `test_per_count` per box count `c`, each
+/// block cycling through its bases, the demonstrations `c, c + len, c + 2·len, ...`
+/// (`len` = `boxes.len()`). Held-out demonstrations are numbered in their own
+/// stream (0 .. `test_demonstrations`), training ones otherwise.
+pub fn test_demonstration(teach: &TeachingConfig, j: usize) -> usize {
+    let counts = teach.boxes.len();
+    let demos = match teach.test_demonstrations {
+        0 => teach.demonstrations,
+        n => n,
+    };
+    let c = j / teach.test_per_count;
+    let bases = (demos - c).div_ceil(counts);
+    c + counts * ((j % teach.test_per_count) % bases)
+}
+
 /// Demonstration `i`: moving `boxes[i % len]` boxes, recorded from the first grasp
 /// to the last release.
 pub fn demonstrate(teach: &TeachingConfig, i: usize, rng: &mut Pcg64) -> Recording {
@@ -198,4 +214,64 @@ fn box_moves(rng: &mut Pcg64, g: usize, k: usize) -> Vec<usize> {
         seq.push(if b >= here { b + 1 } else { b });
     }
     seq
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::data::DataSource;
+
+    fn small(test_demonstrations: usize) -> (DataConfig, TeachingConfig) {
+        let mut cfg = DataConfig::preset("teaching-2d-standin").expect("a preset");
+        let DataSource::TeachingStandin(t) = &mut cfg.source else {
+            unreachable!("the teaching preset")
+        };
+        (t.demonstrations, t.train_per_count, t.test_per_count) = (12, 4, 25);
+        t.test_demonstrations = test_demonstrations;
+        let t = t.clone();
+        (cfg, t)
+    }
+
+    #[test]
+    fn test_demonstration_known_answers() {
+        let (_, t) = small(30);
+        // Block 0 (1 box): demonstrations 0, 3, ..., 27 in turn.
+        let got: Vec<usize> = [0, 1, 9, 10, 24, 25, 26, 74]
+            .map(|j| test_demonstration(&t, j))
+            .into();
+        assert_eq!(got, [0, 3, 27, 0, 12, 1, 4, 2 + 3 * (24 % 10)]);
+        // Without held-out demonstrations: the 12 training ones, 4 per box count.
+        let (_, t) = small(0);
+        let got: Vec<usize> = [0, 3, 4, 25, 29, 50, 74]
+            .map(|j| test_demonstration(&t, j))
+            .into();
+        assert_eq!(got, [0, 9, 0, 1, 1, 2, 2 + 3 * (24 % 4)]);
+    }
+
+    #[test]
+    fn every_test_trajectory_has_the_truth_of_its_demonstration() {
+        for (held_out, domain) in [(30, TEST_DEMO), (0, TRAIN_DEMO)] {
+            let (cfg, t) = small(held_out);
+            let data = generate_teaching(&cfg, &t);
+            let demos = if held_out == 0 {
+                t.demonstrations
+            } else {
+                held_out
+            };
+            let truths: Vec<_> = (0..demos)
+                .map(|i| {
+                    let rec = demonstrate(&t, i, &mut stream_rng(cfg.seed, domain, i as u64));
+                    base_of(&rec, cfg.steps).unwrap().truth
+                })
+                .collect();
+            assert_eq!(data.test.len(), 75);
+            for (j, traj) in data.test.iter().enumerate() {
+                let d = test_demonstration(&t, j);
+                assert_eq!(
+                    traj.truth, truths[d],
+                    "test trajectory {j}, demonstration {d}"
+                );
+            }
+        }
+    }
 }

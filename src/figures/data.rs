@@ -9,7 +9,7 @@ use polars::prelude::*;
 
 use super::style::Band;
 use super::FigureError;
-use crate::tables::{self, BAND_QUANTILES, CURVES_FILE, RUNS_FILE};
+use crate::tables::{self, BAND_QUANTILES, PLAIN_CURVES_FILE, RUNS_FILE};
 
 /// The collected tables of one spec.
 #[derive(Clone)]
@@ -32,7 +32,9 @@ impl SpecResults {
     /// The tables of `spec` under `results`, or None if `skid collect` has not written them.
     pub fn load(results: &Path, spec: &str) -> Result<Option<Self>, FigureError> {
         let dir = results.join(spec);
-        let (runs_path, curves_path) = (dir.join(RUNS_FILE), dir.join(CURVES_FILE));
+        // `curves.csv.gz`, or the plain `curves.csv` of an older collect.
+        let curves_path = crate::harness::gzip::either(&dir, PLAIN_CURVES_FILE);
+        let runs_path = dir.join(RUNS_FILE);
         if !runs_path.is_file() || !curves_path.is_file() {
             return Ok(None);
         }

@@ -45,7 +45,12 @@ impl Tolerances {
     }
 
     /// The tolerance of `file:column`: its own entry, else `file:*`, else the default.
+    /// A file in a phase folder (`phase-1/curve.csv:test_ll`) takes its name's entries.
     pub fn of(&self, metric: &str) -> f64 {
+        let metric = &match metric.split_once(':') {
+            Some((file, key)) => format!("{}:{key}", file_name(file)),
+            None => file_name(metric).to_string(),
+        };
         let file_wide = metric.split_once(':').map(|(f, _)| format!("{f}:*"));
         let found = self
             .metrics
@@ -53,6 +58,11 @@ impl Tolerances {
             .or_else(|| file_wide.and_then(|f| self.metrics.get(&f)));
         found.copied().unwrap_or(self.default)
     }
+}
+
+/// The last component of a `/`-separated path.
+fn file_name(path: &str) -> &str {
+    path.rsplit('/').next().unwrap_or(path)
 }
 
 /// The largest relative difference of one metric over all its values.
@@ -264,25 +274,33 @@ fn judge(
     Ok(decide(stored_rec, fresh_rec, differing, diffs))
 }
 
-/// Output files (all but job.yaml) that are missing on one side or differ in a byte.
+/// Output files (all but job.yaml), by path in the job folder (a continuous-learning
+/// run's `phase-1/curve.csv` too), that are missing on one side or differ in a byte.
 fn differing_files(a: &Path, b: &Path) -> anyhow::Result<Vec<String>> {
-    let names = |d: &Path| -> anyhow::Result<Vec<String>> {
-        let mut v: Vec<String> = fs::read_dir(d)?
-            .flatten()
-            .map(|e| e.file_name().to_string_lossy().into_owned())
-            .filter(|n| n != JOB_FILE)
-            .collect();
-        v.sort();
-        Ok(v)
-    };
-    let mut all = names(a)?;
-    all.extend(names(b)?);
+    let mut all = output_files(a, "")?;
+    all.extend(output_files(b, "")?);
     all.sort();
     all.dedup();
     Ok(all
         .into_iter()
         .filter(|n| !same_content(&a.join(n), &b.join(n)))
         .collect())
+}
+
+/// The files under `dir`, as paths relative to the job folder (`prefix` is
+/// `dir`'s own), without the top-level job.yaml.
+fn output_files(dir: &Path, prefix: &str) -> anyhow::Result<Vec<String>> {
+    let mut out = Vec::new();
+    for e in fs::read_dir(dir).with_context(|| format!("reading {}", dir.display()))? {
+        let e = e?;
+        let name = format!("{prefix}{}", e.file_name().to_string_lossy());
+        if e.file_type()?.is_dir() {
+            out.extend(output_files(&e.path(), &format!("{name}/"))?);
+        } else if name != JOB_FILE {
+            out.push(name);
+        }
+    }
+    Ok(out)
 }
 
 /// Byte equality, except that a JSON file's top-level `provenance` (the git
@@ -508,6 +526,31 @@ mod tests {
     }
 
     #[test]
+    fn files_in_a_phase_folder_are_compared_one_by_one() {
+        let (d, plan, layout, settings, tol) = setup();
+        let (rerun_layout, _) = reproduce_style(d.path(), &plan, &settings);
+        for l in [&layout, &rerun_layout] {
+            let phase = l.job_dir(&plan.jobs[0]).join("phase-1");
+            fs::create_dir_all(&phase).unwrap();
+            fs::write(phase.join("curve.csv"), "iteration,test_ll\n1,-2.0\n").unwrap();
+            fs::write(phase.join("summary.json"), "{}").unwrap();
+        }
+        let c = compare(&plan, &layout, &rerun_layout, &tol).unwrap();
+        assert_eq!(verdicts(&c), [&Verdict::Identical, &Verdict::Identical]);
+        let fresh = rerun_layout
+            .job_dir(&plan.jobs[0])
+            .join("phase-1/curve.csv");
+        fs::write(fresh, "iteration,test_ll\n1,-2.5\n").unwrap();
+        let c = compare(&plan, &layout, &rerun_layout, &tol).unwrap();
+        assert_eq!(
+            verdicts(&c)[0],
+            &Verdict::Defect {
+                files: vec!["phase-1/curve.csv".into()]
+            }
+        );
+    }
+
+    #[test]
     fn a_job_missing_from_the_rerun_fails_and_one_not_stored_is_listed() {
         let (d, plan, layout, settings, tol) = setup();
         let (rerun_layout, _) = reproduce_style(d.path(), &plan, &settings);
@@ -687,6 +730,8 @@ mod tests {
             (0.2, 0.1, 0.3)
         );
         assert_eq!(t.of("params.safetensors"), f64::INFINITY);
+        assert_eq!(t.of("phase-2/params.safetensors"), f64::INFINITY);
+        assert_eq!(t.of("phase-1/curve.csv:test_ll"), t.of("curve.csv:test_ll"));
     }
 
     #[test]

@@ -50,10 +50,12 @@ const TOP_KEYS: [(&str, &str); 11] = [
 /// A spec that cannot be run, with where and why.
 #[derive(Debug, Error)]
 pub enum SpecError {
-    #[error("{file}: cannot read the spec: {source}")]
+    #[error("{file}: cannot read the spec: {reason}{hint}")]
     Read {
         file: String,
-        source: std::io::Error,
+        reason: std::io::Error,
+        /// How to name an existing spec, when the file is not there.
+        hint: String,
     },
     #[error("{file}:{line}:{column}: `{key}`: {problem}")]
     At {
@@ -125,12 +127,27 @@ pub struct Spec {
     pub(crate) dataset_loc: Loc,
 }
 
+/// For a spec file that does not exist: the path to give instead when a
+/// spec of that name is under `experiments/` (a bare name was given).
+fn missing_hint(path: &Path, e: &std::io::Error) -> String {
+    if e.kind() != std::io::ErrorKind::NotFound {
+        return String::new();
+    }
+    let named = Path::new("experiments").join(path).with_extension("yaml");
+    if named.is_file() {
+        format!("; give the spec's path: {}", named.display())
+    } else {
+        "; give the path of a spec file, e.g. experiments/synthetic-1d.yaml".into()
+    }
+}
+
 impl Spec {
     /// Reads and checks a spec file; nothing is written anywhere.
     pub fn load(path: &Path) -> Result<Spec, SpecError> {
-        let bytes = std::fs::read(path).map_err(|source| SpecError::Read {
+        let bytes = std::fs::read(path).map_err(|reason| SpecError::Read {
             file: path.display().to_string(),
-            source,
+            hint: missing_hint(path, &reason),
+            reason,
         })?;
         Self::parse(path, &bytes)
     }

@@ -4,8 +4,9 @@
 //! - `results/<spec>/runs.csv`: one row per job: `job_id`, `seed_index`,
 //!   `seed`, one column per sweep path (e.g. `model.skills`), then every
 //!   scalar of `summary.json` flattened with dots (`final.test_ll`, `best.test_ll`, ...);
-//! - `results/<spec>/curves.csv`: one row per job × eval step: the same job
-//!   columns, then the columns of the job's `curve.csv`.
+//! - `results/<spec>/curves.csv.gz`: one row per job × eval step: the same job
+//!   columns, then the columns of the job's `curve.csv` (gzip, as the
+//!   segments are: the largest collected table, docs/harness.md).
 //!
 //! Rows are sorted stably by the sweep columns, then `seed_index` (then
 //! `iteration`). [`bands`] gives the median and quantile bands of Fig. 5,
@@ -37,7 +38,9 @@ pub fn flatten_json(v: &J, out: &mut Vec<(String, J)>) {
 }
 
 pub const RUNS_FILE: &str = "runs.csv";
-pub const CURVES_FILE: &str = "curves.csv";
+pub const CURVES_FILE: &str = "curves.csv.gz";
+/// The name `curves.csv` had before it was compressed; [`write_tables`] removes it.
+pub const PLAIN_CURVES_FILE: &str = "curves.csv";
 
 /// The two tables of a spec, and the planned jobs that are not finished.
 pub struct Tables {
@@ -290,15 +293,26 @@ pub fn csv_bytes(df: &DataFrame) -> PolarsResult<Vec<u8>> {
     Ok(out)
 }
 
-/// Writes `runs.csv` and `curves.csv` atomically and adds them to SHA256SUMS.
+/// Writes `runs.csv` and `curves.csv.gz` atomically and adds them to
+/// SHA256SUMS; a `curves.csv` of an older collect is removed from both.
 pub fn write_tables(tables: &Tables, spec: &str, layout: &Layout) -> anyhow::Result<Vec<PathBuf>> {
     let dir = layout.spec_dir(spec);
     let paths = vec![dir.join(RUNS_FILE), dir.join(CURVES_FILE)];
-    for (path, df) in paths.iter().zip([&tables.runs, &tables.curves]) {
-        write_atomic(path, &csv_bytes(df)?)
-            .with_context(|| format!("writing {}", path.display()))?;
+    let bytes = [
+        csv_bytes(&tables.runs)?,
+        crate::harness::gzip::compress(&csv_bytes(&tables.curves)?),
+    ];
+    for (path, bytes) in paths.iter().zip(bytes) {
+        write_atomic(path, &bytes).with_context(|| format!("writing {}", path.display()))?;
     }
-    hashes::record(&layout.results, &layout.sums_lock(), &paths).context("updating SHA256SUMS")?;
+    let sums = layout.sums_lock();
+    hashes::record(&layout.results, &sums, &paths).context("updating SHA256SUMS")?;
+    let plain = dir.join(PLAIN_CURVES_FILE);
+    if plain.exists() {
+        hashes::forget(&layout.results, &sums, std::slice::from_ref(&plain))
+            .context("updating SHA256SUMS")?;
+        std::fs::remove_file(&plain).with_context(|| format!("removing {}", plain.display()))?;
+    }
     Ok(paths)
 }
 

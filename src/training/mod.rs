@@ -8,6 +8,7 @@
 //! draw comes from generators seeded by it, and the loop runs on one thread.
 
 mod checkpoint;
+pub mod digits;
 mod guard;
 pub(crate) mod outputs;
 pub mod reinit;

@@ -18,6 +18,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
+use super::digits::four_digits;
 use super::{best_and_final, Setup, State};
 use crate::config::RunConfig;
 use crate::data::{Dataset, Standardizer};
@@ -349,7 +350,8 @@ pub fn curve_csv(curve: &[CurveRow]) -> String {
     s
 }
 
-/// Long format: one row per (trajectory, step, dimension), data units.
+/// Long format: one row per (trajectory, step, dimension), data units, values
+/// and reconstructions to four significant digits (`super::digits`).
 fn segments_csv((data, stdz): (&Dataset, &Standardizer), eval: &Evaluation) -> String {
     let (steps, dim) = (data.steps, data.dim);
     let mut s = String::from(
@@ -375,8 +377,8 @@ fn segments_csv((data, stdz): (&Dataset, &Standardizer), eval: &Evaluation) -> S
                 let _ = writeln!(
                     s,
                     "{i},{idx},{t},{d},{},{},{segment},{},{true_skill}",
-                    raw.values[t * dim + d],
-                    recon[t * dim + d],
+                    four_digits(raw.values[t * dim + d]),
+                    four_digits(recon[t * dim + d]),
                     labels[t]
                 );
             }
@@ -385,13 +387,14 @@ fn segments_csv((data, stdz): (&Dataset, &Standardizer), eval: &Evaluation) -> S
     s
 }
 
+/// Each skill's decoded points, to four significant digits (`super::digits`).
 fn library_csv(data: &Dataset, eval: &Evaluation) -> String {
     let dim = data.dim;
     let mut s = String::from("skill,step,dim,value\n");
     for (k, skill) in eval.library.iter().enumerate() {
         for (j, point) in skill.chunks(dim).enumerate() {
             for (d, v) in point.iter().enumerate() {
-                let _ = writeln!(s, "{k},{j},{d},{v}");
+                let _ = writeln!(s, "{k},{j},{d},{}", four_digits(*v));
             }
         }
     }

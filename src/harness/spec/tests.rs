@@ -106,6 +106,22 @@ fn a_missing_file_names_the_file() {
 }
 
 #[test]
+fn a_bare_spec_name_is_answered_with_its_path() {
+    // Unit tests run in the package root, where experiments/ is.
+    let e = Spec::load(Path::new("synthetic-1d"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.ends_with("No such file or directory (os error 2); give the spec's path: experiments/synthetic-1d.yaml"),
+        "{e}"
+    );
+    let e = Spec::load(Path::new("no-such-spec"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.ends_with("e.g. experiments/synthetic-1d.yaml"), "{e}");
+}
+
+#[test]
 fn overrides_merge_onto_the_preset_and_keep_the_rest() {
     let text = "dataset: synthetic-1d\nseeds: [0, 4]\neval_every: 50\nmodel: {skills: 8}\ntrain:\n  lr: 1\n  c_d: {end: 2}\n";
     let s = Spec::parse(Path::new("x/ok.yaml"), text.as_bytes()).unwrap();
