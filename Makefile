@@ -2,7 +2,7 @@
 # Figure targets only draw from results/ and never train; specs are order-only
 # prerequisites so a fresh clone's timestamps never start a run.
 .DELETE_ON_ERROR:
-.PHONY: all figures fig3 fig4 fig5 fig6 fig7 fig8 mocap6 fig4-prior test verify reproduce smoke bench clean deps
+.PHONY: all figures fig3 fig4 fig5 fig6 fig7 fig8 mocap6 fig4-prior fig7-phase-restarts test verify reproduce smoke bench clean deps
 
 CARGO   ?= cargo
 SKID    := $(CARGO) run --release --locked --quiet --
@@ -25,6 +25,12 @@ fig3 fig4 fig5 fig6 fig7 fig8 mocap6: | deps
 # (experiments/conditioning-prior.yaml; docs/model.md, "Conditional prior").
 fig4-prior: | deps
 	$(SKID) figure fig4 --results $(RESULTS) --out $(FIGURES)/conditioning-prior --spec synthetic-1d=conditioning-prior
+
+# Fig. 7 with its continuous-learning panels from the runs with revivals and
+# restart candidates at each phase change
+# (experiments/continuous-revive-redundant-phase-restarts.yaml; issue 19).
+fig7-phase-restarts: | deps
+	$(SKID) figure fig7 --results $(RESULTS) --out $(FIGURES)/continuous-revive-redundant-phase-restarts --spec continuous=continuous-revive-redundant-phase-restarts
 
 figures: | deps
 	$(SKID) figure all --results $(RESULTS) --out $(FIGURES)
