@@ -239,13 +239,15 @@ mod tests {
         let got: Vec<usize> = [0, 1, 9, 10, 24, 25, 26, 74]
             .map(|j| test_demonstration(&t, j))
             .into();
-        assert_eq!(got, [0, 3, 27, 0, 12, 1, 4, 2 + 3 * (24 % 10)]);
+        // j = 74: block 2, base 24 mod 10 = 4, demonstration 2 + 3 · 4.
+        assert_eq!(got, [0, 3, 27, 0, 12, 1, 4, 14]);
         // Without held-out demonstrations: the 12 training ones, 4 per box count.
         let (_, t) = small(0);
-        let got: Vec<usize> = [0, 3, 4, 25, 29, 50, 74]
+        let got: Vec<usize> = [0, 3, 4, 25, 29, 50, 73]
             .map(|j| test_demonstration(&t, j))
             .into();
-        assert_eq!(got, [0, 9, 0, 1, 1, 2, 2 + 3 * (24 % 4)]);
+        // j = 73: block 2, base 23 mod 4 = 3, demonstration 2 + 3 · 3.
+        assert_eq!(got, [0, 9, 0, 1, 1, 2, 11]);
     }
 
     #[test]
