@@ -10,7 +10,7 @@
 //! Run: `cargo run --release --example shrink_results -- [RESULTS]` (default `results`).
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
 use skid::harness::run::Layout;
@@ -28,7 +28,8 @@ fn main() -> anyhow::Result<()> {
     let layout = Layout::new(&results, None);
     let lock = layout.sums_lock();
     let (mut rewritten, mut before, mut after) = (Vec::new(), 0u64, 0u64);
-    for path in files(&results)? {
+    // Every hashed file under `results` (the tables are CSV, gzip or not).
+    for path in hashes::covered_files(&results)? {
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         let Some((_, columns)) = TABLES.iter().find(|(n, _)| *n == name) else {
             continue;
@@ -62,22 +63,4 @@ fn main() -> anyhow::Result<()> {
     }
     println!("{curves} curves.csv compressed to curves.csv.gz");
     Ok(())
-}
-
-/// Every file under `dir`, sorted.
-fn files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in fs::read_dir(&d).with_context(|| format!("reading {}", d.display()))? {
-            let p = e?.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                out.push(p);
-            }
-        }
-    }
-    out.sort();
-    Ok(out)
 }
